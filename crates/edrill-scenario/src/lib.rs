@@ -46,7 +46,7 @@ pub struct Scenario {
     /// The rig's drives and pump (`[drives]`, `[pump]`; the reference rig where absent).
     pub rig: power::RigSpec,
     /// The operation `torque-drag`, `envelope` and `torsion` look at.
-    pub operation: Operation,
+    pub operation: OperatingPoint,
     /// The undercarriage, its soil and a manoeuvre (`[tracks]`), when given.
     pub tracks: Option<tracks::TracksSpec>,
     /// Tool, pump, drives and envelope sweep, when the scenario has a `[tool]`.
@@ -87,7 +87,7 @@ pub enum Motion {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Operation {
+pub struct OperatingPoint {
     pub motion: Motion,
     /// Measured length of the tool from the entry, m.
     pub tool_position: f64,
@@ -101,7 +101,7 @@ pub struct Operation {
     pub rotary_speed: f64,
 }
 
-impl Operation {
+impl OperatingPoint {
     /// Axial speed in edrill's sign: positive toward the rig.
     pub fn axial_speed(&self) -> f64 {
         match self.motion {

@@ -220,7 +220,7 @@ pub fn rig(
 pub fn resolve(
     src: &Source,
     raw: &RawScenario,
-    operation: &crate::Operation,
+    operation: &crate::OperatingPoint,
     rig: &RigSpec,
     base_dir: Option<&Path>,
 ) -> R<Option<PowerSpec>> {
@@ -283,7 +283,7 @@ pub(crate) fn soil(src: &Source, raw: Option<&Spanned<RawSoil>>) -> R<Soil> {
             .map_err(|e| src.error(se.span(), "soil.specific_energy", e.to_string()));
     }
     let preset = r.preset.as_ref().ok_or_else(missing)?;
-    SoilLibrary::builtin()
+    SoilLibrary::reference()
         .get(preset.get_ref())
         .cloned()
         .map_err(|e| src.error(preset.span(), "soil.preset", e.to_string()))

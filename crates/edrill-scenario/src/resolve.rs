@@ -3,7 +3,7 @@
 use crate::error::{ScenarioError, Source};
 use crate::raw::*;
 use crate::text::{Q, Sign};
-use crate::{Bore, Motion, Operation, Scenario};
+use crate::{Bore, Motion, OperatingPoint, Scenario};
 use edrill::bore::{BorePath, HddDesign, Section, SurveyStation};
 use edrill::friction::Model;
 use edrill::rods::{Material, Rods, STEEL};
@@ -568,7 +568,7 @@ fn string(src: &Source, f: &RawFriction, rods: Rods, fluid_density: f64) -> R<Dr
         .map_err(|e| src.error(f.mu.span(), "friction", e.to_string()))
 }
 
-fn operation(src: &Source, raw: &Spanned<RawOperation>, bore_length: f64) -> R<Operation> {
+fn operation(src: &Source, raw: &Spanned<RawOperation>, bore_length: f64) -> R<OperatingPoint> {
     let o = raw.get_ref();
     let motion = match choice(src, &o.kind, "operation.kind", &["push", "pull", "rotate"])? {
         "push" => Motion::Push,
@@ -621,7 +621,7 @@ fn operation(src: &Source, raw: &Spanned<RawOperation>, bore_length: f64) -> R<O
             "missing: a `rotate` operation needs a rotary speed, e.g. \"80 rpm\"",
         ));
     }
-    Ok(Operation {
+    Ok(OperatingPoint {
         motion,
         tool_position,
         tool_force: src.quantity_or(

@@ -26,13 +26,13 @@
 //! soft_torque = false           # anti-stall (b): rotary PI tuned to absorb torsional waves
 //! feed_back_off = false         # anti-stall (a): the mast backs off near the torque limit
 //! ```
-//! Every key is optional; the defaults are those of `edrill::torsion::normal_reaming`.
+//! Every key is optional; the defaults are those of `edrill::torsion::ReamingCase::reference`.
 
 use crate::error::{ScenarioError, Source};
 use crate::text::{Q, Sign};
 use edrill::cutting::ToolFace;
 use edrill::friction::laws::{Band, FrictionLaw};
-use edrill::torsion::{BinghamMud, FeedBackOff, StringDynamics, normal_reaming};
+use edrill::torsion::{BinghamMud, FeedBackOff, ReamingCase, StringDynamics};
 use edrill::units::Dimension as D;
 use serde::Deserialize;
 use toml::Spanned;
@@ -93,7 +93,7 @@ pub struct TorsionSpec {
 
 impl Default for TorsionSpec {
     fn default() -> Self {
-        let case = normal_reaming(5).expect("the paper case builds");
+        let case = ReamingCase::reference(5).expect("the paper case builds");
         let d = case.dynamics;
         Self {
             elements: d.elements,
@@ -369,7 +369,7 @@ pub fn resolve(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<TorsionSpec
         mud,
         soft_torque: t.soft_torque.unwrap_or(d.soft_torque),
         feed_back_off: match t.feed_back_off {
-            Some(true) => Some(FeedBackOff::standard()),
+            Some(true) => Some(FeedBackOff::reference()),
             Some(false) => None,
             None => d.feed_back_off,
         },

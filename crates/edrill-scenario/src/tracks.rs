@@ -96,7 +96,7 @@ impl Default for TracksSpec {
     /// Table II's rig on dry sand, the 30 % climb, 100 m there and back.
     fn default() -> Self {
         Self {
-            vehicle: Vehicle::table_two(),
+            vehicle: Vehicle::reference(),
             soil: TerrainSoil::preset("dry-sand").expect("preset"),
             manoeuvre: "climb".into(),
             overrides: ManoeuvreOverrides::default(),
@@ -118,7 +118,7 @@ impl TracksSpec {
 
     /// The manoeuvre `name` (or the scenario's), with the scenario's overrides.
     pub fn manoeuvre(&self, name: Option<&str>) -> Result<Manoeuvre, SimulationError> {
-        let mut m = Manoeuvre::standard(name.unwrap_or(&self.manoeuvre))?;
+        let mut m = Manoeuvre::preset(name.unwrap_or(&self.manoeuvre))?;
         let o = &self.overrides;
         if m.name == "climb" {
             m.slope = self.climb_slope();
@@ -147,7 +147,7 @@ type R<T> = Result<T, ScenarioError>;
 /// Validates the section.
 pub fn resolve(src: &Source, raw: &Spanned<RawTracks>) -> R<TracksSpec> {
     let t = raw.get_ref();
-    let base = Vehicle::table_two();
+    let base = Vehicle::reference();
     let q = |q: &Option<Q>, key: &str, dim: D, example: &str, default: f64| {
         src.quantity_or(
             q,

@@ -4,7 +4,7 @@
 //! (also printed once per n_d before measuring).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use edrill::torsion::{normal_reaming, simulate};
+use edrill::torsion::{ReamingCase, simulate};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -12,7 +12,7 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("torsion_reaming_200m_60s");
     group.sample_size(10);
     for n in [1usize, 5, 20] {
-        let input = normal_reaming(n)
+        let input = ReamingCase::reference(n)
             .and_then(|case| case.input())
             .expect("the paper case builds");
         let start = Instant::now();

@@ -10,7 +10,7 @@ use edrill::tracks::{Command, Manoeuvre, SimulationOptions, TerrainSoil, Vehicle
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = TerrainSoil::preset("dry-sand").expect("preset");
     let options = SimulationOptions {
         record_every: 10,
@@ -19,7 +19,7 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("tracks_60s");
     group.throughput(Throughput::Elements(60));
     for name in ["climb", "turn"] {
-        let mut manoeuvre = Manoeuvre::standard(name).expect("standard manoeuvre");
+        let mut manoeuvre = Manoeuvre::preset(name).expect("standard manoeuvre");
         manoeuvre.duration = 60.0;
         if name == "turn" {
             manoeuvre.command = Command::Turn {

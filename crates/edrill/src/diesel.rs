@@ -1,7 +1,7 @@
 //! The diesel-hydraulic rig on the same job, and the electric rig's grid energy, CO₂ and cost.
 //!
 //! # The diesel-hydraulic rig
-//! The job's per-consumer power series ([`crate::mission::Sample::power`]) gives the mechanical
+//! The job's per-consumer power series ([`crate::mission::ProfileStep::power`]) gives the mechanical
 //! (or hydraulic-shaft) output of the rotary, the mast, the mud pump and the tracks. On a
 //! diesel-hydraulic rig each is driven by an engine-driven hydraulic pump, valves and lines, and
 //! a hydraulic motor or cylinder, so the engine's brake power is

@@ -85,7 +85,7 @@ pub struct SoilLibrary {
 
 impl SoilLibrary {
     /// The built-in soils.
-    pub fn builtin() -> Self {
+    pub fn reference() -> Self {
         Self {
             soils: BUILTIN
                 .iter()
@@ -137,7 +137,7 @@ mod tests {
     fn paper_soils_have_the_paper_specific_energies() {
         // Paper: claystone 10, compact sandstone 25, compact siltstone 30 kWh/m³ (1 kWh/m³ =
         // 3.6 MJ/m³); exact up to rounding, 1e-12.
-        let lib = SoilLibrary::builtin();
+        let lib = SoilLibrary::reference();
         for (name, kwh) in [
             ("claystone", 10.0),
             ("compact-sandstone", 25.0),
@@ -151,14 +151,14 @@ mod tests {
     #[test]
     fn strength_classes_convert_with_the_reference_factor() {
         // REFERENCES.md: 1 MPa = 0.2778 kWh/m³; weak rock 15 MPa → 4.167 kWh/m³ (tolerance 1e-4).
-        let lib = SoilLibrary::builtin();
+        let lib = SoilLibrary::reference();
         let weak = lib.get("weak-rock").unwrap().specific_energy;
         assert_relative_eq!(weak / KWH_PER_M3, 15.0 * 0.2778, max_relative = 1e-4);
     }
 
     #[test]
     fn clay_classes_grow_in_strength_and_stay_below_rock() {
-        let lib = SoilLibrary::builtin();
+        let lib = SoilLibrary::reference();
         let names = [
             "very-soft-clay",
             "soft-clay",
@@ -181,7 +181,7 @@ mod tests {
 
     #[test]
     fn unknown_soil_lists_the_known_names() {
-        let err = SoilLibrary::builtin().get("peat").unwrap_err();
+        let err = SoilLibrary::reference().get("peat").unwrap_err();
         let msg = err.to_string();
         assert!(msg.contains("unknown soil `peat`"), "{msg}");
         assert!(
@@ -197,7 +197,7 @@ mod tests {
             err.to_string(),
             "soil `mud`: specific energy -1 Pa must be positive"
         );
-        let mut lib = SoilLibrary::builtin();
+        let mut lib = SoilLibrary::reference();
         lib.add(Soil::new("marl", 5e6, "site test").unwrap())
             .unwrap();
         assert_relative_eq!(lib.get("marl").unwrap().specific_energy, 5e6);

@@ -3,7 +3,7 @@
 use crate::output::{print_json, write_csv};
 use crate::plot::{Panel, Series, panels};
 use anyhow::{Context, Result, anyhow};
-use edrill::mission::{Consumers, Ending, JobResult, Sample};
+use edrill::mission::{Consumers, Ending, JobResult, ProfileStep};
 use edrill::units::to_rpm;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -244,7 +244,7 @@ fn write_outputs(dir: &Path, name: &str, r: &JobResult, report: &Report) -> Resu
     write_csv(&dir.join("phases.csv"), &report.phases)?;
     // At most ~4000 points a line keeps the SVG small; a rod-handling dip (about a minute) stays visible.
     let stride = (r.samples.len() / 4000).max(1);
-    let line = |label: &str, f: &dyn Fn(&Sample) -> f64| Series {
+    let line = |label: &str, f: &dyn Fn(&ProfileStep) -> f64| Series {
         label: label.to_string(),
         points: r
             .samples
@@ -285,12 +285,12 @@ fn write_outputs(dir: &Path, name: &str, r: &JobResult, report: &Report) -> Resu
     if let Some(i) = busiest {
         let start = r.phases[i].start;
         let phase = r.phases[i].phase;
-        let window: Vec<&Sample> = r
+        let window: Vec<&ProfileStep> = r
             .samples
             .iter()
             .filter(|s| s.phase == phase && s.t < start + 3600.0)
             .collect();
-        let pts = |f: &dyn Fn(&Sample) -> f64| {
+        let pts = |f: &dyn Fn(&ProfileStep) -> f64| {
             window
                 .iter()
                 .map(|s| ((s.t - start) / 60.0, f(s)))

@@ -6,7 +6,7 @@
 use crate::output::{print_json, write_csv};
 use crate::plot::{Panel, Series, panels};
 use anyhow::{Result, anyhow};
-use edrill::torsion::{Energies, Sample, Stability, simulate, stability};
+use edrill::torsion::{Energies, Stability, TorsionSample, simulate, stability};
 use edrill::units::to_rpm;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -39,7 +39,7 @@ struct Report<'a> {
     stability_error: Option<String>,
     energies: Energies,
     solver_steps: usize,
-    samples: &'a [Sample],
+    samples: &'a [TorsionSample],
 }
 
 pub fn run(args: &Args) -> Result<()> {
@@ -76,7 +76,7 @@ pub fn run(args: &Args) -> Result<()> {
         write_csv(path, &run.samples)?;
     }
     if let Some(path) = &args.out.svg {
-        let series = |label: &str, f: fn(&Sample) -> f64| Series {
+        let series = |label: &str, f: fn(&TorsionSample) -> f64| Series {
             label: label.to_string(),
             points: run.samples.iter().map(|x| (x.time_s, f(x))).collect(),
         };

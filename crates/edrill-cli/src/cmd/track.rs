@@ -5,7 +5,7 @@ use crate::output::{print_json, write_csv};
 use crate::plot::{Panel, Series, panels};
 use anyhow::Result;
 use edrill::tracks::sizing::{Assessment, SlopeLimit, Transit, assess, transit};
-use edrill::tracks::vehicle::{Sample, TOP_SPEED_SPEC};
+use edrill::tracks::vehicle::{TOP_SPEED_SPEC, TrackSample};
 use edrill::tracks::{SimulationOptions, simulate};
 use edrill_scenario::tracks::{MANOEUVRES, TracksSpec};
 use serde::Serialize;
@@ -121,7 +121,7 @@ pub fn run(args: &Args) -> Result<()> {
         write_csv(path, &sim.samples)?;
     }
     if let Some(path) = &args.out.svg {
-        let series = |label: &str, f: &dyn Fn(&Sample) -> f64| Series {
+        let series = |label: &str, f: &dyn Fn(&TrackSample) -> f64| Series {
             label: label.to_string(),
             points: sim.samples.iter().map(|p| (p.time, f(p))).collect(),
         };
@@ -137,11 +137,11 @@ pub fn run(args: &Args) -> Result<()> {
                 Panel {
                     y_label: "speed [km/h]".into(),
                     series: vec![
-                        series("vehicle", &|p: &Sample| p.speed * 3.6),
-                        series("left track r·ω", &|p: &Sample| {
+                        series("vehicle", &|p: &TrackSample| p.speed * 3.6),
+                        series("left track r·ω", &|p: &TrackSample| {
                             p.sprocket_speed_left * to_km_h
                         }),
-                        series("right track r·ω", &|p: &Sample| {
+                        series("right track r·ω", &|p: &TrackSample| {
                             p.sprocket_speed_right * to_km_h
                         }),
                     ],
@@ -149,27 +149,27 @@ pub fn run(args: &Args) -> Result<()> {
                 Panel {
                     y_label: "slip [%]".into(),
                     series: vec![
-                        series("left", &|p: &Sample| p.slip_left * 100.0),
-                        series("right", &|p: &Sample| p.slip_right * 100.0),
+                        series("left", &|p: &TrackSample| p.slip_left * 100.0),
+                        series("right", &|p: &TrackSample| p.slip_right * 100.0),
                     ],
                 },
                 Panel {
                     y_label: "track force [kN]".into(),
                     series: vec![
-                        series("left", &|p: &Sample| p.track_force_left / 1e3),
-                        series("right", &|p: &Sample| p.track_force_right / 1e3),
+                        series("left", &|p: &TrackSample| p.track_force_left / 1e3),
+                        series("right", &|p: &TrackSample| p.track_force_right / 1e3),
                     ],
                 },
                 Panel {
                     y_label: "motor torque [N·m]".into(),
                     series: vec![
-                        series("left", &|p: &Sample| p.motor_torque_left),
-                        series("right", &|p: &Sample| p.motor_torque_right),
+                        series("left", &|p: &TrackSample| p.motor_torque_left),
+                        series("right", &|p: &TrackSample| p.motor_torque_right),
                     ],
                 },
                 Panel {
                     y_label: "electrical power [kW]".into(),
-                    series: vec![series("both motors", &|p: &Sample| {
+                    series: vec![series("both motors", &|p: &TrackSample| {
                         p.electrical_power / 1e3
                     })],
                 },

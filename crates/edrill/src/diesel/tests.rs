@@ -1,6 +1,6 @@
 use super::*;
 use crate::mission::state::Activity;
-use crate::mission::{Consumers, Ending, Sample};
+use crate::mission::{Consumers, Ending, ProfileStep};
 
 /// A job of steps `(dt s, phase, consumers)`; plan pilot then reaming.
 fn job(steps: &[(f64, usize, Consumers)]) -> JobResult {
@@ -8,7 +8,7 @@ fn job(steps: &[(f64, usize, Consumers)]) -> JobResult {
     let samples = steps
         .iter()
         .map(|&(dt, phase, power)| {
-            let s = Sample {
+            let s = ProfileStep {
                 t,
                 dt,
                 phase,

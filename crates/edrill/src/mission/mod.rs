@@ -205,7 +205,7 @@ struct DynamicStroke {
 
 impl DynamicStroke {
     /// The torsion model's output at job time `t` (the last sample at or before it).
-    fn at(&self, t: f64) -> &crate::torsion::Sample {
+    fn at(&self, t: f64) -> &crate::torsion::TorsionSample {
         let local = t - self.start;
         let i = self
             .run
@@ -299,7 +299,7 @@ impl Consumers {
 
 /// One step of the power profile; the power holds over `[t, t + dt)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Sample {
+pub struct ProfileStep {
     /// Start of the step, s.
     pub t: f64,
     /// Length of the step, s.
@@ -397,10 +397,10 @@ struct Reason<'a> {
 /// The simulated job.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JobResult {
-    /// The phases planned, in order; `Sample::phase` indexes it.
+    /// The phases planned, in order; `ProfileStep::phase` indexes it.
     pub plan: Vec<PhaseKind>,
     /// The power profile, step by step (with the state of charge on a battery).
-    pub samples: Vec<Sample>,
+    pub samples: Vec<ProfileStep>,
     /// Energy and power per phase.
     pub phases: Vec<PhaseSummary>,
     /// How the job ended.
@@ -452,7 +452,7 @@ impl JobResult {
     /// and the last step's at the end (trapezoids between them: within one step of each power
     /// change). The floating charge is available except while tracking.
     pub fn power_samples(&self) -> Vec<crate::battery::PowerSample> {
-        let sample = |time: f64, s: &Sample| crate::battery::PowerSample {
+        let sample = |time: f64, s: &ProfileStep| crate::battery::PowerSample {
             time,
             load: s.power.total(),
             anchored: s.activity != Activity::Tracking,
@@ -513,7 +513,7 @@ pub enum MissionError {
 
 /// What the rig does during one step.
 struct StepResult {
-    sample: Sample,
+    sample: ProfileStep,
     seen: Observation,
 }
 
@@ -868,7 +868,7 @@ impl Job {
             (carriage_next - if toward_rig { 0.0 } else { self.rod_length() }).abs() < 1e-9;
         seen.tool_at_target = (tool_next - target).abs() < 1e-9;
         StepResult {
-            sample: Sample {
+            sample: ProfileStep {
                 t,
                 dt,
                 phase,
@@ -947,7 +947,7 @@ impl Job {
             Activity::Stroke => unreachable!("strokes are stepped by stroke_step"),
         }
         StepResult {
-            sample: Sample {
+            sample: ProfileStep {
                 t,
                 dt,
                 phase,
@@ -1176,7 +1176,7 @@ impl Job {
 }
 
 /// Energy, mean, peak and max hourly energy per phase, from the samples.
-fn summarise(samples: &[Sample], plan: &[PhaseKind], rods: &[usize]) -> Vec<PhaseSummary> {
+fn summarise(samples: &[ProfileStep], plan: &[PhaseKind], rods: &[usize]) -> Vec<PhaseSummary> {
     let mut out: Vec<PhaseSummary> = Vec::new();
     let mut i = 0;
     while i < samples.len() {
@@ -1215,7 +1215,7 @@ fn summarise(samples: &[Sample], plan: &[PhaseKind], rods: &[usize]) -> Vec<Phas
 }
 
 /// Largest energy drawn in any window of `window` seconds (two pointers over the samples).
-fn max_window_energy(run: &[Sample], window: f64) -> f64 {
+fn max_window_energy(run: &[ProfileStep], window: f64) -> f64 {
     let mut best = 0.0f64;
     let mut energy = 0.0;
     let mut lo = 0;

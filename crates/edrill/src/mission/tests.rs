@@ -69,7 +69,7 @@ fn job(phases: Vec<Phase>) -> Job {
     }
 }
 
-fn stroke_runs(samples: &[Sample]) -> Vec<&[Sample]> {
+fn stroke_runs(samples: &[ProfileStep]) -> Vec<&[ProfileStep]> {
     samples
         .chunk_by(|a, b| (a.activity == Activity::Stroke) == (b.activity == Activity::Stroke))
         .filter(|run| run[0].activity == Activity::Stroke)
@@ -104,8 +104,9 @@ fn reaming_shows_figure_15_and_16() {
     }
     // Figure 15: the pump falls strongly as the tool comes back (pressure ∝ string length), the
     // rotary is nearly flat and slightly falling.
-    let mean =
-        |run: &[Sample], f: fn(&Sample) -> f64| run.iter().map(f).sum::<f64>() / run.len() as f64;
+    let mean = |run: &[ProfileStep], f: fn(&ProfileStep) -> f64| {
+        run.iter().map(f).sum::<f64>() / run.len() as f64
+    };
     let pump: Vec<f64> = strokes.iter().map(|s| mean(s, |x| x.power.pump)).collect();
     let rotary: Vec<f64> = strokes
         .iter()
@@ -369,7 +370,7 @@ fn the_dynamic_string_agrees_with_the_rigid_one_on_a_well_lubricated_ream() {
     assert_eq!(b.ending, Ending::Finished);
     assert_eq!(stroke_runs(&a.samples).len(), stroke_runs(&b.samples).len());
     let mean = |r: &JobResult| {
-        let s: Vec<&Sample> = r
+        let s: Vec<&ProfileStep> = r
             .samples
             .iter()
             .filter(|s| s.activity == Activity::Stroke)

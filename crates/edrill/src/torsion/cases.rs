@@ -172,24 +172,25 @@ fn common(elements: usize) -> Result<ReamingCase, TorsionError> {
     })
 }
 
-/// Normal reaming of the 200 m bore: SE 10 kWh/m³, lubricated.
-pub fn normal_reaming(elements: usize) -> Result<ReamingCase, TorsionError> {
-    common(elements)
-}
-
-/// The blockage: SE 30 kWh/m³, 0.6 m/min, negligible lubrication.
-pub fn blockage(elements: usize) -> Result<ReamingCase, TorsionError> {
-    let normal = common(elements)?;
-    Ok(ReamingCase {
-        specific_energy: 30.0 * KWH_PER_M3,
-        advance: 0.6 / 60.0,
-        string: normal.string.with_friction(0.5, 1.0)?,
-        duration: 90.0,
-        ..normal
-    })
-}
-
 impl ReamingCase {
+    /// The paper's normal ream of the 200 m bore (section 4.2): SE 10 kWh/m³, lubricated.
+    pub fn reference(elements: usize) -> Result<Self, TorsionError> {
+        common(elements)
+    }
+
+    /// The paper's blockage: the reference ream at SE 30 kWh/m³, 0.6 m/min, negligible
+    /// lubrication.
+    pub fn blockage(elements: usize) -> Result<Self, TorsionError> {
+        let normal = common(elements)?;
+        Ok(Self {
+            specific_energy: 30.0 * KWH_PER_M3,
+            advance: 0.6 / 60.0,
+            string: normal.string.with_friction(0.5, 1.0)?,
+            duration: 90.0,
+            ..normal
+        })
+    }
+
     /// Length of the string in the hole, m.
     pub fn length(&self) -> Result<f64, TorsionError> {
         super::chain::check_positive("string length", self.string_length)?;

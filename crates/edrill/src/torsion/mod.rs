@@ -87,13 +87,13 @@ mod sim;
 mod stability;
 mod wall_table;
 
-pub use cases::{ReamingCase, StringDynamics, blockage, normal_reaming};
+pub use cases::{ReamingCase, StringDynamics};
 pub use chain::{Chain, LumpedString, Lumping, continuous_bar_frequencies};
 pub use mud::BinghamMud;
 pub use quasi::{QuasiStaticInput, QuasiStaticStep, quasi_static};
 pub use sim::{
-    AxialDrive, CuttingLoad, Energies, FeedBackOff, Mast, RotaryDrive, RotaryMotor, Sample,
-    ToolLoad, TorsionInput, TorsionRun, WallContact, simulate,
+    AxialDrive, CuttingLoad, Energies, FeedBackOff, Mast, RotaryDrive, RotaryMotor, ToolLoad,
+    TorsionInput, TorsionRun, TorsionSample, WallContact, simulate,
 };
 pub use stability::{OperatingPoint, Stability, operating_point, stability};
 

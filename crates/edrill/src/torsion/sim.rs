@@ -140,7 +140,7 @@ pub struct FeedBackOff {
 impl FeedBackOff {
     /// Back off from 85 % of the torque limit or 70 % of the speed, over 0.5 s, reversing up to
     /// half the advance reference (stated choices).
-    pub fn standard() -> Self {
+    pub fn reference() -> Self {
         Self {
             torque_fraction: 0.85,
             speed_fraction: 0.7,
@@ -184,7 +184,7 @@ pub struct TorsionInput {
 
 /// One output sample.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Sample {
+pub struct TorsionSample {
     pub time_s: f64,
     /// Node 0 speed, rad/s.
     pub rotary_speed_rad_s: f64,
@@ -258,7 +258,7 @@ pub struct TorsionRun {
     pub energies: Energies,
     /// Accepted solver steps.
     pub steps: usize,
-    pub samples: Vec<Sample>,
+    pub samples: Vec<TorsionSample>,
 }
 
 /// Step budget of one run; a run that needs more is reported as a solver failure.
@@ -948,12 +948,12 @@ impl<'a> System<'a> {
         (kinetic, elastic)
     }
 
-    fn sample(&self, t: f64, y: &[f64]) -> Sample {
+    fn sample(&self, t: f64, y: &[f64]) -> TorsionSample {
         let l = &self.layout;
         let mut dy = vec![0.0; l.len()];
         let loads = self.eval(t, y, &mut dy);
         let windup = (0..l.n).map(|i| y[l.twist(i)]).sum();
-        Sample {
+        TorsionSample {
             time_s: t,
             rotary_speed_rad_s: y[l.omega(0)],
             tool_speed_rad_s: y[l.omega(l.n)],
@@ -1133,7 +1133,7 @@ fn run_system(system: System<'_>, start: Option<&[f64]>) -> Result<TorsionRun, T
     };
 
     let (speed_ref, advance_ref) = references(input);
-    let stalled_at = |s: &Sample| {
+    let stalled_at = |s: &TorsionSample| {
         s.tool_speed_rad_s.abs() < STALL_FRACTION * speed_ref
             && s.advance_m_s.abs() <= STALL_FRACTION * advance_ref
     };

@@ -293,13 +293,13 @@ impl OperatingPoint {
 #[cfg(test)]
 mod tests {
     use super::super::sim::simulate_from;
-    use super::super::{AxialDrive, RotaryDrive, TorsionInput, normal_reaming};
+    use super::super::{AxialDrive, ReamingCase, RotaryDrive, TorsionInput};
     use super::*;
 
     /// The normal 200 m ream at n_d = 5 with its references held from t = 0 (no ramps), so the
     /// simulated system is the autonomous one that was linearised.
     fn autonomous(axial: bool, specific_energy_kwh: f64, damping_ratio: f64) -> TorsionInput {
-        let mut case = normal_reaming(5).unwrap();
+        let mut case = ReamingCase::reference(5).unwrap();
         case.dynamics.axial_compliance = axial;
         case.specific_energy = specific_energy_kwh * 3.6e6;
         case.dynamics.damping_ratio = damping_ratio;

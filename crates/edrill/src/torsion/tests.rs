@@ -204,7 +204,7 @@ fn energy_balances_over_a_reaming_run() {
             viscous: 0.0,
         }),
     ] {
-        let mut case = normal_reaming(5).unwrap();
+        let mut case = ReamingCase::reference(5).unwrap();
         case.duration = 12.0;
         case.dynamics.relative_tolerance = 1e-7;
         if let Some(law) = law {
@@ -225,7 +225,7 @@ fn energy_balances_over_a_reaming_run() {
 #[test]
 fn blockage_stalls_and_normal_reaming_does_not() {
     for n in [1, 5, 20] {
-        let normal = simulate(&normal_reaming(n).unwrap().input().unwrap()).unwrap();
+        let normal = simulate(&ReamingCase::reference(n).unwrap().input().unwrap()).unwrap();
         assert!(!normal.stalled, "n_d = {n}");
         assert_eq!(normal.time_to_stall_s, None);
         // Steady rotation: the last 20 s of tool speed within 5 % of 80 rpm (n_d = 1 keeps a slow
@@ -239,7 +239,7 @@ fn blockage_stalls_and_normal_reaming_does_not() {
                 s.tool_speed_rad_s
             );
         }
-        let blocked = simulate(&blockage(n).unwrap().input().unwrap()).unwrap();
+        let blocked = simulate(&ReamingCase::blockage(n).unwrap().input().unwrap()).unwrap();
         assert!(blocked.stalled, "n_d = {n}");
         let t = blocked.time_to_stall_s.unwrap();
         assert!(t > 5.0 && t < 80.0, "n_d = {n}: stall at {t}");
@@ -261,7 +261,7 @@ fn blockage_stalls_and_normal_reaming_does_not() {
 fn quasi_static_agrees_with_the_steady_dynamic_run() {
     // In steady reaming the dynamic rotary torque and wind-up equal the quasi-static ones
     // (within 2 %: the dynamic run splits slip at the mean string speed).
-    let case = normal_reaming(5).unwrap();
+    let case = ReamingCase::reference(5).unwrap();
     let run = simulate(&case.input().unwrap()).unwrap();
     let last = run.samples.last().unwrap();
     let step = quasi_static(&QuasiStaticInput {
@@ -423,7 +423,7 @@ fn energy_balances_with_axial_compliance_and_mud_damping() {
     // Drive = wall + drag + damping (torsional and axial) + cutting + gravity + mud
     // + Δ(kinetic + elastic), both chains: imbalance below 1e-4 of the drive energy. A thick mud
     // (μ_p = 1 Pa·s, τ_y = 20 Pa) so its share is well above the tolerance.
-    let mut case = normal_reaming(5).unwrap();
+    let mut case = ReamingCase::reference(5).unwrap();
     case.dynamics.axial_compliance = true;
     assert!(case.dynamics.mud.is_some());
     case.duration = 12.0;
@@ -449,7 +449,7 @@ fn energy_balances_with_axial_compliance_and_mud_damping() {
 fn the_mast_holds_its_force_limit() {
     // Speed control with a force limit: in the blockage the mast saturates and never exceeds its
     // envelope (1e-9 relative).
-    let case = blockage(5).unwrap();
+    let case = ReamingCase::blockage(5).unwrap();
     let run = simulate(&case.input().unwrap()).unwrap();
     let mut saturated = false;
     for s in &run.samples {
@@ -469,7 +469,7 @@ fn tabulated_wall_matches_torque_and_drag_at_every_evaluation() {
     // The same 8 s of the normal ream with the wall tabulated (33 thrusts × 65 slip directions)
     // and with torque & drag integrated at every evaluation: mean rotary power and the final
     // wind-up within 0.5 %.
-    let mut case = normal_reaming(5).unwrap();
+    let mut case = ReamingCase::reference(5).unwrap();
     case.duration = 8.0;
     let input = case.input().unwrap();
     let tabulated = simulate(&input).unwrap();

@@ -31,9 +31,9 @@ fn steady_climb_at_30_percent_matches_the_static_balance() {
     // Table II rig on dry sand asked 5 km/h up 30 %: the motors reach their power limit, so
     // the speed is set by the envelope meeting the load. Dynamic final state vs the static
     // solution within 0.5 % (speed, slip, motor torque, track force).
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = sand();
-    let climb = Manoeuvre::standard("climb").unwrap();
+    let climb = Manoeuvre::preset("climb").unwrap();
     let sim = run(&vehicle, &soil, &climb);
     let s = steady(steady_run(&vehicle, &soil, climb.slope, TOP_SPEED_SPEC).unwrap());
     assert_eq!(s.regime, SteadyRegime::TorqueLimited);
@@ -57,7 +57,7 @@ fn steady_climb_at_30_percent_matches_the_static_balance() {
 fn speed_held_climb_matches_the_static_balance() {
     // 15 % at 2 km/h asked: the controller holds the speed; motor torque and slip from the
     // simulation vs the static balance within 0.5 %.
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = TerrainSoil::preset("sandy-loam").unwrap();
     let climb = Manoeuvre {
         name: "climb-15".into(),
@@ -80,9 +80,9 @@ fn speed_held_climb_matches_the_static_balance() {
 fn integration_converges_with_the_tolerance() {
     // The climb at the default tolerance (rtol 1e-6) against a run at rtol 1e-10, atol 1e-10:
     // final speed, distance and energy agree within 1e-4 relative.
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = sand();
-    let climb = Manoeuvre::standard("climb").unwrap();
+    let climb = Manoeuvre::preset("climb").unwrap();
     let coarse = run(&vehicle, &soil, &climb);
     let fine_options = SimulationOptions {
         relative_tolerance: 1e-10,
@@ -104,9 +104,9 @@ fn integration_converges_with_the_tolerance() {
 fn accelerating_on_the_flat_reaches_the_asked_speed() {
     // 5 km/h asked at the sprocket; the ground speed is lower by the slip. Final state vs the
     // static steady run within 0.5 %; straight (no yaw, |ψ| < 1e-9 rad); symmetric tracks.
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = sand();
-    let sim = run(&vehicle, &soil, &Manoeuvre::standard("accelerate").unwrap());
+    let sim = run(&vehicle, &soil, &Manoeuvre::preset("accelerate").unwrap());
     let s = steady(steady_run(&vehicle, &soil, 0.0, TOP_SPEED_SPEC).unwrap());
     let f = sim.final_sample;
     assert!(relative(f.speed, s.speed) < 0.005);
@@ -122,9 +122,9 @@ fn accelerating_on_the_flat_reaches_the_asked_speed() {
 fn energy_drawn_covers_the_work_done() {
     // Second-law bound: what the motors put in (× motor and gear efficiency) covers the
     // potential and kinetic energy gained; the rest went into the soil and the running gear.
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = sand();
-    let climb = Manoeuvre::standard("climb").unwrap();
+    let climb = Manoeuvre::preset("climb").unwrap();
     let sim = run(&vehicle, &soil, &climb);
     let f = sim.final_sample;
     let gained = vehicle.mass * GRAVITY * f.x * climb.slope.sin()
@@ -146,10 +146,10 @@ fn pivot_turn_is_symmetric_and_balances_the_turning_moment() {
     // within 0.5 %.
     let vehicle = Vehicle {
         lateral_resistance_coefficient: 0.3,
-        ..Vehicle::table_two()
+        ..Vehicle::reference()
     };
     let soil = sand();
-    let pivot = Manoeuvre::standard("pivot").unwrap();
+    let pivot = Manoeuvre::preset("pivot").unwrap();
     let sim = run(&vehicle, &soil, &pivot);
     let f = sim.final_sample;
     assert!(f.speed.abs() < 1e-6);
@@ -173,7 +173,7 @@ fn pivot_turn_is_symmetric_and_balances_the_turning_moment() {
 fn pivot_on_sand_with_the_default_coefficient_is_motor_limited() {
     // μ_max = 0.5: each track must give M_r/t + R ≈ 13.6 kN but the motors give 13.3 kN at the
     // sprocket: the rig barely creeps round, well below the asked 30 °/s, motors saturated.
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let a = assess(&vehicle, &sand()).unwrap();
     assert!(!a.pivots && a.torque_needed_for_pivot > a.torque_installed);
     let easier = Vehicle {
@@ -181,7 +181,7 @@ fn pivot_on_sand_with_the_default_coefficient_is_motor_limited() {
         ..vehicle.clone()
     };
     assert!(assess(&easier, &sand()).unwrap().pivots);
-    let sim = run(&vehicle, &sand(), &Manoeuvre::standard("pivot").unwrap());
+    let sim = run(&vehicle, &sand(), &Manoeuvre::preset("pivot").unwrap());
     assert!(sim.final_sample.yaw_rate < 0.25 * 30f64.to_radians());
     assert!(sim.torque_limited_fraction > 0.9);
 }
@@ -191,9 +191,9 @@ fn steady_turn_balances_nikitin_moment_at_the_achieved_radius() {
     // Radius 8 m asked at 3 km/h; in the steady turn the yaw balance
     // (X₂ − R₂ − X₁ + R₁) t/2 = μ_t(R) W l/4 holds at R = v/ψ̇ within 0.5 %, and the achieved
     // radius is wider than asked (the inner track skids, the outer slips) but within 25 %.
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = sand();
-    let turn = Manoeuvre::standard("turn").unwrap();
+    let turn = Manoeuvre::preset("turn").unwrap();
     let sim = run(&vehicle, &soil, &turn);
     let f = sim.final_sample;
     let radius = f.speed / f.yaw_rate;
@@ -217,9 +217,9 @@ fn steady_turn_balances_nikitin_moment_at_the_achieved_radius() {
 #[test]
 fn mirrored_turn_is_the_mirror_image() {
     // Symmetry: a right turn gives the same speed and the opposite yaw rate (relative 1e-6).
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = sand();
-    let left = Manoeuvre::standard("turn").unwrap();
+    let left = Manoeuvre::preset("turn").unwrap();
     let right = Manoeuvre {
         command: Command::Turn {
             radius: -8.0,
@@ -240,11 +240,11 @@ fn mirrored_turn_is_the_mirror_image() {
 fn gradeability_answers() {
     let soil = sand();
     // Table II rig on dry sand: motor-limited above 30 %, so the motors suffice.
-    let light = assess(&Vehicle::table_two(), &soil).unwrap();
+    let light = assess(&Vehicle::reference(), &soil).unwrap();
     assert_eq!(light.gradeability.limit, SlopeLimit::Motors);
     assert!(light.climbs_max_slope && light.reaches_top_speed);
     // At the motor limit, the creep force balance holds (relative 1e-9).
-    let v = Vehicle::table_two();
+    let v = Vehicle::reference();
     let a = light.gradeability.max_slope;
     let need = v.mass * GRAVITY * a.sin() + 2.0 * v.track_resistance(&soil, a, 0.0);
     assert!(relative(need, motor_force_limit(&v)) < 1e-9);
@@ -291,7 +291,7 @@ fn a_cohesion_that_carries_the_weight_holds_on_any_slope() {
     // Heavy clay (check): 2 A c = 81.7 kN > m g = 73.6 kN, so Mohr-Coulomb holds the 7.5 t rig
     // braked even on a vertical wall: reported as no limit, not as a huge percentage.
     let g = gradeability(
-        &Vehicle::table_two(),
+        &Vehicle::reference(),
         &TerrainSoil::preset("heavy-clay").unwrap(),
     )
     .unwrap();
@@ -306,7 +306,7 @@ fn standing_limit_on_a_cohesionless_soil_is_the_friction_angle() {
         cohesion: 0.0,
         ..sand()
     };
-    let limit = standing_limit(&Vehicle::table_two(), &soil);
+    let limit = standing_limit(&Vehicle::reference(), &soil);
     assert!((limit - soil.friction_angle).abs() < 1e-10);
 }
 
@@ -320,7 +320,7 @@ fn a_slope_it_cannot_stand_on_is_a_result() {
         friction_angle: 20f64.to_radians(),
         ..sand()
     };
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let slope = grade_to_angle(45.0);
     assert_eq!(
         steady_run(&vehicle, &soil, slope, 1.0).unwrap(),
@@ -350,7 +350,7 @@ fn a_slope_it_cannot_stand_on_is_a_result() {
 fn top_speed_is_the_motor_speed_limit_less_the_slip() {
     // On the flat the drive holds the motors' top speed: v = r ω_max/G (1 − i), i from the
     // static balance (relative 1e-9).
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = sand();
     let top = top_speed(&vehicle, &soil).unwrap();
     let peripheral = vehicle.motor.max_speed / vehicle.gearbox.ratio * vehicle.sprocket_radius;
@@ -368,7 +368,7 @@ fn transit_energy_matches_the_dynamic_run() {
     // 60 s up 10 % at 3 km/h: the quasi-static energy for the distance the simulation covered
     // vs the simulated energy, within 3 % (the start-up transient is left out of the static
     // one). Downhill regenerates.
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = sand();
     let slope = grade_to_angle(10.0);
     let m = Manoeuvre {
@@ -396,8 +396,8 @@ fn transit_energy_matches_the_dynamic_run() {
 #[test]
 fn bad_inputs_are_refused_with_messages() {
     let soil = sand();
-    let vehicle = Vehicle::table_two();
-    let m = Manoeuvre::standard("accelerate").unwrap();
+    let vehicle = Vehicle::reference();
+    let m = Manoeuvre::preset("accelerate").unwrap();
     let opts = SimulationOptions::default();
     let no_track = Vehicle {
         track: TrackContact {
@@ -440,7 +440,7 @@ fn bad_inputs_are_refused_with_messages() {
         .to_string();
     assert!(message.contains("radius"), "{message}");
     assert!(
-        Manoeuvre::standard("wheelie")
+        Manoeuvre::preset("wheelie")
             .unwrap_err()
             .to_string()
             .contains("wheelie")
@@ -458,7 +458,7 @@ fn downhill_faster_than_the_motors_can_brake_is_stopped_as_overspeed() {
     // Down 30 % asking 5 km/h: braking needs about 24 kW at the motors, more than their 20 kW,
     // so the rig runs away; the run stops when a motor passes 110 % of its top speed. At the
     // transit's downhill speed (the fastest the motors can brake), less 10 %, it holds.
-    let vehicle = Vehicle::table_two();
+    let vehicle = Vehicle::reference();
     let soil = sand();
     let down = Manoeuvre {
         name: "down".into(),

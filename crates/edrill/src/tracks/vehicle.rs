@@ -103,7 +103,7 @@ impl Vehicle {
     /// does not give: gauge 1.6 m, yaw inertia of a 5.0 m × 2.2 m box, 20 kg·m² of track and
     /// sprocket per side, m_i = 1.02 m, Wong's running-gear resistance, C_d·A = 4 m²,
     /// μ_max = 0.5, the reference ~10 kW motors and ratio-44 gearboxes.
-    pub fn table_two() -> Self {
+    pub fn reference() -> Self {
         Self::with_mass("table-II", 7500.0)
     }
 
@@ -276,7 +276,7 @@ pub const MAX_SLOPE_SPEC_PERCENT: f64 = 30.0;
 impl Manoeuvre {
     /// The four manoeuvres of the issue: `accelerate` (flat, to 5 km/h, 20 s), `climb` (30 %,
     /// 5 km/h asked, 40 s), `pivot` (30 °/s, 15 s) and `turn` (radius 8 m at 3 km/h, 30 s).
-    pub fn standard(name: &str) -> Result<Self, SimulationError> {
+    pub fn preset(name: &str) -> Result<Self, SimulationError> {
         let (command, slope, duration) = match name {
             "accelerate" => (
                 Command::Straight {
@@ -403,7 +403,7 @@ impl Default for SimulationOptions {
 
 /// One sample of the time series (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Sample {
+pub struct TrackSample {
     /// Time, s.
     pub time: f64,
     /// Forward speed, m/s.
@@ -440,7 +440,7 @@ pub struct Sample {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Simulation {
     pub manoeuvre: Manoeuvre,
-    pub samples: Vec<Sample>,
+    pub samples: Vec<TrackSample>,
     /// Electrical energy drawn by both motors, J.
     pub energy_drawn: f64,
     /// Electrical energy given back while braking, J.
@@ -453,7 +453,7 @@ pub struct Simulation {
     /// Distance travelled by the centre (path length), m.
     pub distance: f64,
     /// Speed, yaw rate, slips at the end.
-    pub final_sample: Sample,
+    pub final_sample: TrackSample,
     /// Share of controller samples with a motor at its torque limit.
     pub torque_limited_fraction: f64,
     /// Number of internal BDF steps.
@@ -721,7 +721,7 @@ pub fn simulate_with_controller(
         Command::Pivot { .. } => 0.0,
     };
     let (mut rolled_back, mut overspeed, mut done) = (false, false, steps);
-    let mut last = Sample::default_at(0.0);
+    let mut last = TrackSample::default_at(0.0);
     for k in 0..=steps {
         let t = k as f64 * dt;
         // Controller sample: ramp the references, PI on motor speed, hold the command.
@@ -745,7 +745,7 @@ pub fn simulate_with_controller(
         let e = plant.evaluate(&y, command);
         let total_power = e.electrical_power[0] + e.electrical_power[1];
         peak_power = peak_power.max(e.derivative[E_DRAWN]);
-        last = Sample {
+        last = TrackSample {
             time: t,
             speed: y[V],
             yaw_rate: y[YAW_RATE],
@@ -830,7 +830,7 @@ pub fn simulate_with_controller(
     })
 }
 
-impl Sample {
+impl TrackSample {
     fn default_at(time: f64) -> Self {
         Self {
             time,
