@@ -16,6 +16,7 @@ pub mod fracout;
 pub mod friction;
 pub mod hydraulics;
 pub mod mission;
+mod ode;
 pub mod pipe;
 pub mod pullback;
 pub mod rig;

@@ -8,8 +8,8 @@ use crate::bore::Station;
 use crate::cutting::{ToolFace, drilling_power, split_at_k_power};
 use crate::friction::laws::{Contact, FrictionLaw};
 use crate::friction::{StringFriction, StringGeometry, TorqueDragInput, torque_drag};
+use crate::ode;
 use crate::rig::RatedCurve;
-use diffsol::{NalgebraLU, NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason, Vector};
 
 /// The string's contact with the bore wall (soft-string torque & drag).
 #[derive(Debug, Clone, PartialEq)]
@@ -1014,98 +1014,52 @@ fn run_system(system: System<'_>, start: Option<&[f64]>) -> Result<TorsionRun, T
         None => system.initial_state(),
     };
     let atol = system.absolute_tolerances();
-    let rhs = |x: &[f64], _p: &[f64], t: f64, y: &mut [f64]| {
-        system.eval(t, x, y);
-    };
-    let base = std::cell::RefCell::new((f64::NAN, Vec::<f64>::new(), Vec::<f64>::new()));
     // The position and the energy integrals never feed back: their Jacobian columns are zero.
     let mut passive = vec![false; nstates];
     passive[system.layout.position()] = true;
     for k in 0..ENERGY_TERMS {
         passive[system.layout.energy(k)] = true;
     }
-    let shifted = std::cell::RefCell::new(vec![0.0; nstates]);
-    let jac = |x: &[f64], _p: &[f64], t: f64, v: &[f64], y: &mut [f64]| {
-        // Forward difference along v.
-        let vnorm = v
-            .iter()
-            .zip(&passive)
-            .filter(|(_, p)| !**p)
-            .fold(0.0f64, |m, (a, _)| m.max(a.abs()));
-        if vnorm == 0.0 {
-            y.iter_mut().for_each(|a| *a = 0.0);
-            return;
-        }
-        let xs = x
-            .iter()
-            .zip(v)
-            .filter(|(_, b)| **b != 0.0)
-            .fold(0.0f64, |m, (a, _)| m.max(a.abs()));
-        let h = 1e-7 * (1.0 + xs) / vnorm;
-        let mut shifted = shifted.borrow_mut();
-        for ((s, a), b) in shifted.iter_mut().zip(x).zip(v) {
-            *s = a + h * b;
-        }
-        // diffsol builds the Jacobian column by column at one (t, x): evaluate f(t, x) once.
-        let mut cache = base.borrow_mut();
-        let (ct, cx, cf) = &mut *cache;
-        if *ct != t || cx.as_slice() != x {
-            *ct = t;
-            cx.clear();
-            cx.extend_from_slice(x);
-            cf.resize(x.len(), 0.0);
-            system.eval(t, x, cf);
-        }
-        system.eval(t, &shifted[..], y);
-        for (a, b) in y.iter_mut().zip(cf.iter()) {
-            *a = (*a - b) / h;
-        }
+    let settings = ode::Settings {
+        relative_tolerance: input.relative_tolerance,
+        absolute_tolerances: &atol,
+        first_step: 1e-4_f64.min(input.output_interval),
+        max_steps: MAX_STEPS,
     };
-    let mut problem = OdeBuilder::<NalgebraMat<f64>>::new()
-        .rtol(input.relative_tolerance)
-        .atol(atol)
-        .h0(1e-4_f64.min(input.output_interval))
-        .rhs_implicit(rhs, jac)
-        .init(
-            |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&y0),
-            nstates,
-        )
-        .build()
-        .map_err(|e| solver_error(0.0, e))?;
-    problem.ode_options.max_number_timesteps = MAX_STEPS;
-    let mut solver = problem
-        .bdf::<NalgebraLU<f64>>()
-        .map_err(|e| solver_error(0.0, e))?;
-    solver
-        .set_stop_time(input.duration)
-        .map_err(|e| solver_error(0.0, e))?;
-
-    let mut samples = vec![system.sample(0.0, &y0)];
-    let mut next = input.output_interval;
-    let mut steps = 0usize;
-    loop {
-        let reason = solver
-            .step()
-            .map_err(|e| solver_error(solver.state().t, e))?;
-        steps += 1;
-        let t_now = solver.state().t;
-        while next <= t_now + 1e-12 && next <= input.duration + 1e-12 {
-            let y = solver
-                .interpolate(next.min(t_now))
-                .map_err(|e| solver_error(t_now, e))?
-                .clone_as_vec();
-            if y.iter().any(|a| !a.is_finite()) {
-                return Err(solver_error(next, "the state became non-finite"));
+    let rhs = |t: f64, x: &[f64], y: &mut [f64]| {
+        system.eval(t, x, y);
+    };
+    let drive = |solver: &mut dyn ode::Stepper| -> Result<_, TorsionError> {
+        solver
+            .set_stop_time(input.duration)
+            .map_err(|e| solver_error(0.0, e))?;
+        let mut samples = vec![system.sample(0.0, &y0)];
+        let mut next = input.output_interval;
+        let mut steps = 0usize;
+        loop {
+            let reached = solver.step().map_err(|e| solver_error(solver.time(), e))?;
+            steps += 1;
+            let t_now = solver.time();
+            while next <= t_now + 1e-12 && next <= input.duration + 1e-12 {
+                let y = solver
+                    .interpolate(next.min(t_now))
+                    .map_err(|e| solver_error(t_now, e))?;
+                if y.iter().any(|a| !a.is_finite()) {
+                    return Err(solver_error(next, "the state became non-finite"));
+                }
+                samples.push(system.sample(next, &y));
+                next += input.output_interval;
             }
-            samples.push(system.sample(next, &y));
-            next += input.output_interval;
+            if reached == ode::Reached::StopTime {
+                break;
+            }
         }
-        if matches!(reason, OdeSolverStopReason::TstopReached) {
-            break;
-        }
-    }
-    let t_end = solver.state().t;
-    let y_end = solver.state().y.clone_as_vec();
+        let mut y_end = vec![0.0; nstates];
+        solver.copy_state(&mut y_end);
+        Ok((samples, solver.time(), y_end, steps))
+    };
+    let (mut samples, t_end, y_end, steps) = ode::integrate(rhs, &passive, &y0, &settings, drive)
+        .map_err(|e| solver_error(0.0, e))??;
     if y_end.iter().any(|a| !a.is_finite()) {
         return Err(solver_error(t_end, "the state became non-finite"));
     }

@@ -42,11 +42,10 @@ use super::contact::{
 };
 use super::motor::{InductionMotor, SpeedController};
 use super::soil::TerrainSoil;
+use crate::ode;
 use crate::rig::Gearbox;
 use crate::units::GRAVITY;
-use diffsol::{NalgebraLU, NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason};
 use std::cell::Cell;
-use std::rc::Rc;
 
 /// A tracked vehicle, SI.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -632,202 +631,146 @@ pub fn simulate_with_controller(
         ));
     }
 
-    let plant = Rc::new(Plant::new(
-        vehicle,
-        soil,
-        manoeuvre.slope,
-        options.regularisation_speed,
-    ));
-    let input = Rc::new(Cell::new([0.0f64; 2]));
-    let (plant_rhs, input_rhs) = (plant.clone(), input.clone());
-    let (plant_jac, input_jac) = (plant.clone(), input.clone());
+    let plant = Plant::new(vehicle, soil, manoeuvre.slope, options.regularisation_speed);
+    let input = Cell::new([0.0f64; 2]);
     let atol = {
         let a = options.absolute_tolerance;
         let w = a / vehicle.sprocket_radius;
         // Energies in J and positions in m are loose: they do not feed back.
         [a, a, w, w, 1e3 * a, 1e3 * a, a, 1.0, 1.0, 1e3 * a]
     };
-    let problem = OdeBuilder::<NalgebraMat<f64>>::new()
-        .rtol(options.relative_tolerance)
-        .atol(atol)
-        .h0(1e-4)
-        .rhs_implicit(
-            move |x, _p, _t, dy| {
-                let e = plant_rhs.evaluate(x, input_rhs.get());
-                dy.copy_from_slice(&e.derivative);
-            },
-            move |x, _p, _t, direction, jv| {
-                // Forward difference J·d ≈ (f(x + h d) − f(x))/h.
-                let norm_d = direction.iter().map(|d| d * d).sum::<f64>().sqrt();
-                if norm_d == 0.0 {
-                    jv.iter_mut().for_each(|j| *j = 0.0);
-                    return;
-                }
-                // Step scaled on the state along the direction (|x_j| for a unit column e_j).
-                let along = x
-                    .iter()
-                    .zip(direction)
-                    .map(|(x, d)| x * d)
-                    .sum::<f64>()
-                    .abs()
-                    / norm_d;
-                let h = 1e-7 * (1.0 + along) / norm_d;
-                let mut shifted = [0.0; N_STATES];
-                for k in 0..N_STATES {
-                    shifted[k] = x[k] + h * direction[k];
-                }
-                let u = input_jac.get();
-                let f0 = plant_jac.evaluate(x, u).derivative;
-                let f1 = plant_jac.evaluate(&shifted, u).derivative;
-                for k in 0..N_STATES {
-                    jv[k] = (f1[k] - f0[k]) / h;
-                }
-            },
-        )
-        .init(|_p, _t, y| y.iter_mut().for_each(|v| *v = 0.0), N_STATES)
-        .build()
-        .map_err(|e| SimulationError::Solver {
-            time: 0.0,
-            message: e.to_string(),
-        })?;
+    let settings = ode::Settings {
+        relative_tolerance: options.relative_tolerance,
+        absolute_tolerances: &atol,
+        first_step: 1e-4,
+        max_steps: usize::MAX,
+    };
+    let rhs = |_t: f64, x: &[f64], dy: &mut [f64]| {
+        let e = plant.evaluate(x, input.get());
+        dy.copy_from_slice(&e.derivative);
+    };
     let solver_error = |time: f64| {
         move |e: diffsol::error::DiffsolError| SimulationError::Solver {
             time,
             message: e.to_string(),
         }
     };
-    let mut solver = problem
-        .bdf::<NalgebraLU<f64>>()
-        .map_err(solver_error(0.0))?;
-    solver.config_mut().maximum_number_timesteps = usize::MAX;
-
-    let dt = controller.sample_time;
-    let steps = (manoeuvre.duration / dt).round().max(1.0) as usize;
-    let targets = manoeuvre.track_speed_targets(vehicle.gauge);
-    let ramp = manoeuvre.reference_acceleration * dt;
-    let ratio = vehicle.gearbox.ratio;
-    let r = vehicle.sprocket_radius;
-    // Brake release: the integrators start at the torque that holds the rig on the slope.
-    let hold = vehicle.mass * GRAVITY * manoeuvre.slope.sin() * r
-        / (2.0 * ratio * vehicle.gearbox.efficiency);
-    let mut integral = [hold; 2];
-    let mut reference = [0.0f64; 2];
-    let mut samples = Vec::with_capacity(steps / options.record_every.max(1) + 2);
-    let mut peak_power = f64::NEG_INFINITY;
-    let mut limited = 0usize;
-    let mut y = [0.0f64; N_STATES];
-    let asked_direction = match manoeuvre.command {
-        Command::Straight { speed } | Command::Turn { speed, .. } => speed.signum(),
-        Command::Pivot { .. } => 0.0,
-    };
-    let (mut rolled_back, mut overspeed, mut done) = (false, false, steps);
-    let mut last = TrackSample::default_at(0.0);
-    for k in 0..=steps {
-        let t = k as f64 * dt;
-        // Controller sample: ramp the references, PI on motor speed, hold the command.
-        let mut command = [0.0; 2];
-        for side in 0..2 {
-            let step = (targets[side] - reference[side]).clamp(-ramp, ramp);
-            reference[side] += step;
-            let motor_speed = ratio * y[OMEGA_L + side];
-            let limit = vehicle.motor.max_torque(motor_speed);
-            command[side] = controller.update(
-                &mut integral[side],
-                ratio * reference[side] / r,
-                motor_speed,
-                limit,
-            );
-            if command[side].abs() >= limit * (1.0 - 1e-9) {
-                limited += 1;
-            }
-        }
-        input.set(command);
-        let e = plant.evaluate(&y, command);
-        let total_power = e.electrical_power[0] + e.electrical_power[1];
-        peak_power = peak_power.max(e.derivative[E_DRAWN]);
-        last = TrackSample {
-            time: t,
-            speed: y[V],
-            yaw_rate: y[YAW_RATE],
-            heading: y[HEADING],
-            x: y[POS_X],
-            y: y[POS_Y],
-            sprocket_speed_left: y[OMEGA_L],
-            sprocket_speed_right: y[OMEGA_R],
-            slip_left: e.slip[0],
-            slip_right: e.slip[1],
-            track_force_left: e.track_force[0],
-            track_force_right: e.track_force[1],
-            motor_torque_left: e.motor_torque[0],
-            motor_torque_right: e.motor_torque[1],
-            motor_speed_left: e.motor_speed[0],
-            motor_speed_right: e.motor_speed[1],
-            electrical_power: total_power,
-            energy_drawn: y[E_DRAWN],
+    let drive = |solver: &mut dyn ode::Stepper| -> Result<Simulation, SimulationError> {
+        let dt = controller.sample_time;
+        let steps = (manoeuvre.duration / dt).round().max(1.0) as usize;
+        let targets = manoeuvre.track_speed_targets(vehicle.gauge);
+        let ramp = manoeuvre.reference_acceleration * dt;
+        let ratio = vehicle.gearbox.ratio;
+        let r = vehicle.sprocket_radius;
+        // Brake release: the integrators start at the torque that holds the rig on the slope.
+        let hold = vehicle.mass * GRAVITY * manoeuvre.slope.sin() * r
+            / (2.0 * ratio * vehicle.gearbox.efficiency);
+        let mut integral = [hold; 2];
+        let mut reference = [0.0f64; 2];
+        let mut samples = Vec::with_capacity(steps / options.record_every.max(1) + 2);
+        let mut peak_power = f64::NEG_INFINITY;
+        let mut limited = 0usize;
+        let mut y = [0.0f64; N_STATES];
+        let asked_direction = match manoeuvre.command {
+            Command::Straight { speed } | Command::Turn { speed, .. } => speed.signum(),
+            Command::Pivot { .. } => 0.0,
         };
-        if k % options.record_every.max(1) == 0 {
-            samples.push(last);
-        }
-        let rolling_back = asked_direction * y[V] < -ROLL_BACK_SPEED;
-        let over = e
-            .motor_speed
-            .iter()
-            .any(|w| w.abs() > 1.1 * vehicle.motor.max_speed);
-        if k == steps || rolling_back || over {
-            overspeed = over;
-            if k % options.record_every.max(1) != 0 {
+        let (mut rolled_back, mut overspeed, mut done) = (false, false, steps);
+        let mut last = TrackSample::default_at(0.0);
+        for k in 0..=steps {
+            let t = k as f64 * dt;
+            // Controller sample: ramp the references, PI on motor speed, hold the command.
+            let mut command = [0.0; 2];
+            for side in 0..2 {
+                let step = (targets[side] - reference[side]).clamp(-ramp, ramp);
+                reference[side] += step;
+                let motor_speed = ratio * y[OMEGA_L + side];
+                let limit = vehicle.motor.max_torque(motor_speed);
+                command[side] = controller.update(
+                    &mut integral[side],
+                    ratio * reference[side] / r,
+                    motor_speed,
+                    limit,
+                );
+                if command[side].abs() >= limit * (1.0 - 1e-9) {
+                    limited += 1;
+                }
+            }
+            input.set(command);
+            let e = plant.evaluate(&y, command);
+            let total_power = e.electrical_power[0] + e.electrical_power[1];
+            peak_power = peak_power.max(e.derivative[E_DRAWN]);
+            last = TrackSample {
+                time: t,
+                speed: y[V],
+                yaw_rate: y[YAW_RATE],
+                heading: y[HEADING],
+                x: y[POS_X],
+                y: y[POS_Y],
+                sprocket_speed_left: y[OMEGA_L],
+                sprocket_speed_right: y[OMEGA_R],
+                slip_left: e.slip[0],
+                slip_right: e.slip[1],
+                track_force_left: e.track_force[0],
+                track_force_right: e.track_force[1],
+                motor_torque_left: e.motor_torque[0],
+                motor_torque_right: e.motor_torque[1],
+                motor_speed_left: e.motor_speed[0],
+                motor_speed_right: e.motor_speed[1],
+                electrical_power: total_power,
+                energy_drawn: y[E_DRAWN],
+            };
+            if k % options.record_every.max(1) == 0 {
                 samples.push(last);
             }
-            rolled_back = rolling_back;
-            done = k;
-            break;
-        }
-        // Restart the BDF at first order from the present state with the new input.
-        {
-            let state = solver.state_mut();
-            for (k, d) in e.derivative.iter().enumerate() {
-                state.dy[k] = *d;
+            let rolling_back = asked_direction * y[V] < -ROLL_BACK_SPEED;
+            let over = e
+                .motor_speed
+                .iter()
+                .any(|w| w.abs() > 1.1 * vehicle.motor.max_speed);
+            if k == steps || rolling_back || over {
+                overspeed = over;
+                if k % options.record_every.max(1) != 0 {
+                    samples.push(last);
+                }
+                rolled_back = rolling_back;
+                done = k;
+                break;
+            }
+            // Restart the BDF at first order from the present state with the new input.
+            solver.set_derivative(&e.derivative);
+            let t_next = (k + 1) as f64 * dt;
+            solver.set_stop_time(t_next).map_err(solver_error(t))?;
+            while solver.step().map_err(solver_error(solver.time()))? != ode::Reached::StopTime {}
+            solver.copy_state(&mut y);
+            if y.iter().any(|v| !v.is_finite()) {
+                return Err(SimulationError::Solver {
+                    time: t_next,
+                    message: "the state is no longer finite".to_string(),
+                });
             }
         }
-        let t_next = (k + 1) as f64 * dt;
-        solver.set_stop_time(t_next).map_err(solver_error(t))?;
-        loop {
-            match solver.step().map_err(solver_error(solver.state().t))? {
-                OdeSolverStopReason::TstopReached => break,
-                OdeSolverStopReason::InternalTimestep | OdeSolverStopReason::RootFound(..) => {}
-            }
-        }
-        {
-            let state = solver.state();
-            for (k, value) in y.iter_mut().enumerate() {
-                *value = state.y[k];
-            }
-        }
-        if y.iter().any(|v| !v.is_finite()) {
-            return Err(SimulationError::Solver {
-                time: t_next,
-                message: "the state is no longer finite".to_string(),
-            });
-        }
-    }
-    let duration = (done as f64 * dt).max(dt);
-    // The integrals of non-negative powers: a round-off below zero is reported as zero.
-    let (drawn, regenerated) = (y[E_DRAWN].max(0.0), y[E_REGEN].max(0.0));
-    Ok(Simulation {
-        manoeuvre: manoeuvre.clone(),
-        energy_drawn: drawn,
-        energy_regenerated: regenerated,
-        peak_power,
-        mean_power: drawn / duration,
-        distance: y[PATH],
-        final_sample: last,
-        torque_limited_fraction: limited as f64 / (2.0 * (done + 1) as f64),
-        rolled_back,
-        overspeed,
-        duration,
-        solver_steps: solver.get_statistics().number_of_steps,
-        samples,
-    })
+        let duration = (done as f64 * dt).max(dt);
+        // The integrals of non-negative powers: a round-off below zero is reported as zero.
+        let (drawn, regenerated) = (y[E_DRAWN].max(0.0), y[E_REGEN].max(0.0));
+        Ok(Simulation {
+            manoeuvre: manoeuvre.clone(),
+            energy_drawn: drawn,
+            energy_regenerated: regenerated,
+            peak_power,
+            mean_power: drawn / duration,
+            distance: y[PATH],
+            final_sample: last,
+            torque_limited_fraction: limited as f64 / (2.0 * (done + 1) as f64),
+            rolled_back,
+            overspeed,
+            duration,
+            solver_steps: solver.steps(),
+            samples,
+        })
+    };
+    ode::integrate(rhs, &[false; N_STATES], &[0.0; N_STATES], &settings, drive)
+        .map_err(solver_error(0.0))?
 }
 
 impl TrackSample {
