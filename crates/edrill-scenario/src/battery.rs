@@ -537,16 +537,9 @@ fn cells(src: &Source, b: &RawBattery, raw: &Spanned<RawCells>, pack: &Pack) -> 
         }
     }
     if let Some(l) = &b.limits {
-        ecm.policy = match l.get_ref().as_str() {
+        ecm.policy = match src.choice(l, "battery.limits", &["end", "derate"])? {
             "end" => LimitPolicy::End,
-            "derate" => LimitPolicy::Derate,
-            other => {
-                return Err(src.error(
-                    l.span(),
-                    "battery.limits",
-                    format!("{other:?} is not one of \"end\", \"derate\""),
-                ));
-            }
+            _ => LimitPolicy::Derate,
         };
     }
     ecm.validate()

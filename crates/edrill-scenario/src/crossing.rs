@@ -250,23 +250,6 @@ impl Ctx {
     }
 }
 
-fn number(
-    src: &Source,
-    n: &Option<Spanned<f64>>,
-    field: &str,
-    ok: impl Fn(f64) -> bool,
-    expected: &str,
-    default: f64,
-) -> R<f64> {
-    let Some(n) = n else { return Ok(default) };
-    let v = *n.get_ref();
-    if v.is_finite() && ok(v) {
-        Ok(v)
-    } else {
-        Err(src.error(n.span(), field, format!("{v} {expected}")))
-    }
-}
-
 /// API 5L grades: SMYS, MPa.
 const API_5L: [(&str, f64); 9] = [
     ("B", 241.0),
@@ -337,8 +320,7 @@ fn product_pipe(src: &Source, raw: &Spanned<RawProductPipe>) -> R<(PipeSpec, f64
                     PeGrade::Pe4710
                 },
                 outer_diameter: outer,
-                dr: number(
-                    src,
+                dr: src.number_where(
                     &p.dr,
                     &f("dr"),
                     |v| v > 2.0,
@@ -353,24 +335,21 @@ fn product_pipe(src: &Source, raw: &Spanned<RawProductPipe>) -> R<(PipeSpec, f64
                     Sign::Positive,
                     PE_APPARENT_MODULUS,
                 )?,
-                poisson: number(
-                    src,
+                poisson: src.number_where(
                     &p.poisson,
                     &f("poisson"),
                     |v| (0.0..0.5).contains(&v),
                     "must lie in [0, 0.5)",
                     0.45,
                 )?,
-                ovality: number(
-                    src,
+                ovality: src.number_where(
                     &p.ovality,
                     &f("ovality"),
                     |v| (0.0..0.5).contains(&v),
                     "must lie in [0, 0.5) (a fraction: 0.03 for 3 %)",
                     0.03,
                 )?,
-                collapse_safety_factor: number(
-                    src,
+                collapse_safety_factor: src.number_where(
                     &p.collapse_safety_factor,
                     &f("collapse_safety_factor"),
                     |v| v > 0.0,
@@ -438,8 +417,7 @@ fn product_pipe(src: &Source, raw: &Spanned<RawProductPipe>) -> R<(PipeSpec, f64
                     Sign::Positive,
                     207e9,
                 )?,
-                poisson: number(
-                    src,
+                poisson: src.number_where(
                     &p.poisson,
                     &f("poisson"),
                     |v| (0.0..0.5).contains(&v),
@@ -617,16 +595,14 @@ fn pullback_spec(
             },
             fluid_density: fluid.density,
             hole_diameter: hole,
-            ground_friction: number(
-                src,
+            ground_friction: src.number_where(
                 &b.ground_friction,
                 &f("ground_friction"),
                 |v| (0.0..=2.0).contains(&v),
                 "must lie in [0, 2]",
                 GROUND_FRICTION_SOIL,
             )?,
-            borehole_friction: number(
-                src,
+            borehole_friction: src.number_where(
                 &b.borehole_friction,
                 &f("borehole_friction"),
                 |v| (0.0..=2.0).contains(&v),
@@ -785,8 +761,7 @@ fn frac_out_spec(src: &Source, raw: &RawScenario, fluid: &Ctx) -> R<Option<FracO
         Some(q) => src.quantity(q, &f("groundwater_depth"), D::LENGTH, "2 m", Sign::Any)?,
         None => f64::MAX,
     };
-    let required_safety_factor = number(
-        src,
+    let required_safety_factor = src.number_where(
         &fo.and_then(|s| s.required_safety_factor.clone()),
         &f("required_safety_factor"),
         |v| v > 0.0,
@@ -841,7 +816,7 @@ fn frac_fluid(
     let q = raw.get_ref();
     let f = |k: &str| format!("crossing.frac_out.fluid.{k}");
     let missing = |k: &str, e: &str| src.error(raw.span(), &f(k), format!("missing: e.g. {e}"));
-    let rheology = match q.rheology.get_ref().as_str() {
+    let rheology = match src.choice(&q.rheology, &f("rheology"), &["bingham", "power-law"])? {
         "bingham" => Rheology::Bingham {
             plastic_viscosity: src.quantity(
                 q.plastic_viscosity
@@ -862,45 +837,38 @@ fn frac_fluid(
                 Sign::NonNegative,
             )?,
         },
-        "power-law" => Rheology::PowerLaw {
-            consistency: number(
-                src,
-                &q.consistency,
-                &f("consistency"),
-                |v| v > 0.0,
-                "must be positive (Pa·sⁿ)",
-                f64::NAN,
-            )
-            .and_then(|v| {
-                if v.is_nan() {
-                    Err(missing("consistency", "0.5"))
-                } else {
-                    Ok(v)
-                }
-            })?,
-            flow_index: number(
-                src,
-                &q.flow_index,
-                &f("flow_index"),
-                |v| v > 0.0,
-                "must be positive",
-                f64::NAN,
-            )
-            .and_then(|v| {
-                if v.is_nan() {
-                    Err(missing("flow_index", "0.6"))
-                } else {
-                    Ok(v)
-                }
-            })?,
+        _ => Rheology::PowerLaw {
+            consistency: src
+                .number_where(
+                    &q.consistency,
+                    &f("consistency"),
+                    |v| v > 0.0,
+                    "must be positive (Pa·sⁿ)",
+                    f64::NAN,
+                )
+                .and_then(|v| {
+                    if v.is_nan() {
+                        Err(missing("consistency", "0.5"))
+                    } else {
+                        Ok(v)
+                    }
+                })?,
+            flow_index: src
+                .number_where(
+                    &q.flow_index,
+                    &f("flow_index"),
+                    |v| v > 0.0,
+                    "must be positive",
+                    f64::NAN,
+                )
+                .and_then(|v| {
+                    if v.is_nan() {
+                        Err(missing("flow_index", "0.6"))
+                    } else {
+                        Ok(v)
+                    }
+                })?,
         },
-        other => {
-            return Err(src.error(
-                q.rheology.span(),
-                &f("rheology"),
-                format!("{other:?} is not one of: bingham, power-law"),
-            ));
-        }
     };
     Ok(edrill::hydraulics::Fluid { density, rheology })
 }

@@ -351,14 +351,9 @@ pub(crate) fn pipe_fill(
     use edrill::pullback::PipeFill;
     match raw {
         None => Ok(PipeFill::Empty),
-        Some(v) => match v.get_ref().as_str() {
-            "empty" => Ok(PipeFill::Empty),
+        Some(v) => match src.choice(v, field, &["empty", "water"])? {
             "water" => Ok(PipeFill::Filled { density: 1000.0 }),
-            other => Err(src.error(
-                v.span(),
-                field,
-                format!("{other:?} is not one of: empty, water"),
-            )),
+            _ => Ok(PipeFill::Empty),
         },
     }
 }
@@ -564,17 +559,7 @@ pub fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> R<JobSp
     };
     let dynamic = match &j.string {
         None => false,
-        Some(v) => match v.get_ref().as_str() {
-            "quasi-static" => false,
-            "dynamic" => true,
-            other => {
-                return Err(src.error(
-                    v.span(),
-                    "job.string",
-                    format!("{other:?} is not one of: quasi-static, dynamic"),
-                ));
-            }
-        },
+        Some(v) => src.choice(v, "job.string", &["quasi-static", "dynamic"])? == "dynamic",
     };
     if let Some(n) = &j.string_elements {
         return Err(src.error(

@@ -12,6 +12,7 @@ mod convert;
 pub mod crossing;
 mod error;
 mod examples;
+mod files;
 pub mod job;
 pub mod power;
 pub mod raw;

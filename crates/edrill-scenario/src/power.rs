@@ -294,9 +294,9 @@ fn tool(src: &Source, raw: &Spanned<RawTool>, base_dir: Option<&Path>) -> R<Tool
     let length = |q: &Q, f: &str| src.quantity(q, f, D::LENGTH, "200 mm", Sign::Positive);
     let speed = |q: &Q, f: &str| src.quantity(q, f, D::ANGULAR_SPEED, "40 rpm", Sign::NonNegative);
     let diameter = length(&t.diameter, "tool.diameter")?;
-    let face = match t.kind.get_ref().as_str() {
+    let face = match src.choice(&t.kind, "tool.kind", &["reamer", "pilot"])? {
         "pilot" => ToolFace::Pilot { diameter },
-        "reamer" => {
+        _ => {
             let pilot = t.pilot_diameter.as_ref().ok_or_else(|| {
                 src.error(
                     raw.span(),
@@ -308,13 +308,6 @@ fn tool(src: &Source, raw: &Spanned<RawTool>, base_dir: Option<&Path>) -> R<Tool
                 diameter,
                 pilot_diameter: length(pilot, "tool.pilot_diameter")?,
             }
-        }
-        other => {
-            return Err(src.error(
-                t.kind.span(),
-                "tool.kind",
-                format!("{other:?} is not one of: reamer, pilot"),
-            ));
         }
     };
     if let Err(e) = face.area() {
@@ -353,16 +346,9 @@ fn tool(src: &Source, raw: &Spanned<RawTool>, base_dir: Option<&Path>) -> R<Tool
                 format!("cannot read {}: {e}", path.display()),
             )
         })?;
-        let map = EfficiencyMap::fit_csv(&text).map_err(|e| match e {
-            edrill::cutting::MapError::Csv { line, reason } => ScenarioError {
-                file: path.display().to_string(),
-                line,
-                column: 0,
-                field: "efficiency".into(),
-                message: reason,
-            },
-            other => src.error(file.span(), "tool.efficiency_map_file", other.to_string()),
-        })?;
+        let points = crate::files::efficiency_points(&path.display().to_string(), &text)?;
+        let map = EfficiencyMap::fit(&points)
+            .map_err(|e| src.error(file.span(), "tool.efficiency_map_file", e.to_string()))?;
         ToolEfficiency::Map(map)
     } else if let Some(points) = &t.efficiency_points {
         let mut out = Vec::new();
@@ -489,7 +475,11 @@ fn circuit(
             format!("missing for this rheology, e.g. {example}"),
         )
     };
-    let rheology = match c.rheology.get_ref().as_str() {
+    let rheology = match src.choice(
+        &c.rheology,
+        "pump.circuit.rheology",
+        &["bingham", "power-law"],
+    )? {
         "bingham" => Rheology::Bingham {
             plastic_viscosity: src.quantity(
                 c.plastic_viscosity
@@ -510,7 +500,7 @@ fn circuit(
                 Sign::NonNegative,
             )?,
         },
-        "power-law" => Rheology::PowerLaw {
+        _ => Rheology::PowerLaw {
             consistency: src.number(
                 c.consistency
                     .as_ref()
@@ -528,13 +518,6 @@ fn circuit(
                 None,
             )?,
         },
-        other => {
-            return Err(src.error(
-                c.rheology.span(),
-                "pump.circuit.rheology",
-                format!("{other:?} is not one of: bingham, power-law"),
-            ));
-        }
     };
     let model = PressureModel::Circuit {
         fluid: Fluid { density, rheology },

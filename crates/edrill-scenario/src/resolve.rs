@@ -14,27 +14,9 @@ use toml::Spanned;
 
 type R<T> = Result<T, ScenarioError>;
 
-fn choice<'a>(
-    src: &Source,
-    value: &'a Spanned<String>,
-    field: &str,
-    allowed: &[&str],
-) -> R<&'a str> {
-    let v = value.get_ref().as_str();
-    if allowed.contains(&v) {
-        Ok(v)
-    } else {
-        Err(src.error(
-            value.span(),
-            field,
-            format!("{v:?} is not one of: {}", allowed.join(", ")),
-        ))
-    }
-}
-
 pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Scenario> {
     if let Some(p) = raw.rig.as_ref().and_then(|r| r.get_ref().preset.as_ref()) {
-        choice(src, p, "rig.preset", &["reference"])?;
+        src.choice(p, "rig.preset", &["reference"])?;
     }
     let rods = rods(src, &raw.rods)?;
     let fluid_density = src.quantity(
@@ -119,7 +101,7 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
 fn rods(src: &Source, raw: &Spanned<RawRods>) -> R<Rods> {
     let r = raw.get_ref();
     let material_name = match &r.material {
-        Some(m) => choice(src, m, "rods.material", &["steel"])?,
+        Some(m) => src.choice(m, "rods.material", &["steel"])?,
         None => "steel",
     };
     debug_assert_eq!(material_name, "steel");
@@ -407,8 +389,7 @@ fn survey(src: &Source, raw: &Spanned<RawSurvey>, base_dir: Option<&Path>) -> R<
     let from_vertical = match &s.inclination_from {
         None => false,
         Some(v) => {
-            choice(
-                src,
+            src.choice(
                 v,
                 "bore.survey.inclination_from",
                 &["horizontal", "vertical"],
@@ -440,7 +421,10 @@ fn survey(src: &Source, raw: &Spanned<RawSurvey>, base_dir: Option<&Path>) -> R<
                 })?;
                 let name = path.display().to_string();
                 (
-                    read_survey_csv(&name, &text, &to_station)?,
+                    crate::files::survey(&name, &text)?
+                        .into_iter()
+                        .map(|[md, inc, azi]| to_station(md, inc, azi))
+                        .collect(),
                     Some((name, text)),
                 )
             }
@@ -485,74 +469,11 @@ fn survey(src: &Source, raw: &Spanned<RawSurvey>, base_dir: Option<&Path>) -> R<
     })
 }
 
-/// A survey CSV: header `md,inclination,azimuth`, one station per line.
-fn read_survey_csv(
-    name: &str,
-    text: &str,
-    to_station: &dyn Fn(f64, f64, f64) -> SurveyStation,
-) -> R<Vec<SurveyStation>> {
-    let err = |line: usize, field: &str, message: String| ScenarioError {
-        file: name.to_string(),
-        line,
-        column: 0,
-        field: field.to_string(),
-        message,
-    };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    let headers = reader
-        .headers()
-        .map_err(|e| err(1, "", e.to_string()))?
-        .clone();
-    let expected = ["md", "inclination", "azimuth"];
-    if headers.iter().collect::<Vec<_>>() != expected {
-        return Err(err(
-            1,
-            "",
-            format!(
-                "the header must be `{}`, found `{}`",
-                expected.join(","),
-                headers.iter().collect::<Vec<_>>().join(",")
-            ),
-        ));
-    }
-    let mut out = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| {
-            err(
-                e.position().map_or(0, |p| p.line() as usize),
-                "",
-                e.to_string(),
-            )
-        })?;
-        let line = record.position().map_or(0, |p| p.line() as usize);
-        let mut values = [0.0; 3];
-        for (k, column) in expected.iter().enumerate() {
-            let cell = record.get(k).unwrap_or("");
-            values[k] = cell
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    err(
-                        line,
-                        column,
-                        format!("expected a finite number, found {cell:?}"),
-                    )
-                })?;
-        }
-        out.push(to_station(values[0], values[1], values[2]));
-    }
-    Ok(out)
-}
-
 /// The one string description: rods, fluid and `[friction]`.
 fn string(src: &Source, f: &RawFriction, rods: Rods, fluid_density: f64) -> R<DrillString> {
     let model = match &f.model {
         None => Model::SoftString,
-        Some(m) => match choice(src, m, "friction.model", &["soft-string", "paper"])? {
+        Some(m) => match src.choice(m, "friction.model", &["soft-string", "paper"])? {
             "paper" => Model::Paper,
             _ => Model::SoftString,
         },
@@ -570,7 +491,7 @@ fn string(src: &Source, f: &RawFriction, rods: Rods, fluid_density: f64) -> R<Dr
 
 fn operation(src: &Source, raw: &Spanned<RawOperation>, bore_length: f64) -> R<OperatingPoint> {
     let o = raw.get_ref();
-    let motion = match choice(src, &o.kind, "operation.kind", &["push", "pull", "rotate"])? {
+    let motion = match src.choice(&o.kind, "operation.kind", &["push", "pull", "rotate"])? {
         "push" => Motion::Push,
         "pull" => Motion::Pull,
         _ => Motion::Rotate,

@@ -100,6 +100,44 @@ impl Source<'_> {
         Ok(v)
     }
 
+    /// One of the `allowed` words; the refusal lists them.
+    pub fn choice<'a>(
+        &self,
+        value: &'a Spanned<String>,
+        field: &str,
+        allowed: &[&str],
+    ) -> Result<&'a str, ScenarioError> {
+        let v = value.get_ref().as_str();
+        if allowed.contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.error(
+                value.span(),
+                field,
+                format!("{v:?} is not one of: {}", allowed.join(", ")),
+            ))
+        }
+    }
+
+    /// An optional plain number, `default` when absent; finite and `ok`, or refused with
+    /// "`value` `expected`".
+    pub fn number_where(
+        &self,
+        n: &Option<Spanned<f64>>,
+        field: &str,
+        ok: impl Fn(f64) -> bool,
+        expected: &str,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
+        let Some(n) = n else { return Ok(default) };
+        let v = *n.get_ref();
+        if v.is_finite() && ok(v) {
+            Ok(v)
+        } else {
+            Err(self.error(n.span(), field, format!("{v} {expected}")))
+        }
+    }
+
     fn check_sign(
         &self,
         value: f64,

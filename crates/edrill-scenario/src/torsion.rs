@@ -118,23 +118,6 @@ impl Default for TorsionSpec {
 
 type R<T> = Result<T, ScenarioError>;
 
-fn number(
-    src: &Source,
-    n: &Option<Spanned<f64>>,
-    field: &str,
-    ok: impl Fn(f64) -> bool,
-    expected: &str,
-    default: f64,
-) -> R<f64> {
-    let Some(n) = n else { return Ok(default) };
-    let v = *n.get_ref();
-    if v.is_finite() && ok(v) {
-        Ok(v)
-    } else {
-        Err(src.error(n.span(), field, format!("{v} {expected}")))
-    }
-}
-
 /// Validates `[torsion]`; defaults when the section is absent.
 pub fn resolve(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<TorsionSpec> {
     let d = TorsionSpec::default();
@@ -209,32 +192,28 @@ pub fn resolve(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<TorsionSpec
         Sign::NonNegative,
         d.tool_inertia,
     )?;
-    let damping_ratio = number(
-        src,
+    let damping_ratio = src.number_where(
         &t.damping_ratio,
         "torsion.damping_ratio",
         |v| v >= 0.0,
         "must not be negative (damping ratio of the lowest mode)",
         d.damping_ratio,
     )?;
-    let efficiency = number(
-        src,
+    let efficiency = src.number_where(
         &t.efficiency,
         "torsion.efficiency",
         |v| v > 0.0 && v <= 1.0,
         "must lie in (0, 1]",
         d.efficiency,
     )?;
-    let k_power = number(
-        src,
+    let k_power = src.number_where(
         &t.k_power,
         "torsion.k_power",
         |v| v >= 0.0,
         "must not be negative",
         d.k_power,
     )?;
-    let static_ratio = number(
-        src,
+    let static_ratio = src.number_where(
         &t.static_ratio,
         "torsion.static_ratio",
         |v| v >= 1.0,
@@ -256,7 +235,11 @@ pub fn resolve(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<TorsionSpec
             },
             other => other,
         },
-        Some(name) => match name.get_ref().as_str() {
+        Some(name) => match src.choice(
+            name,
+            "torsion.law",
+            &["coulomb", "stribeck", "karnopp", "lugre"],
+        )? {
             "coulomb" => FrictionLaw::Coulomb {
                 band: Band::Tanh,
                 band_speed: 1e-3,
@@ -272,20 +255,13 @@ pub fn resolve(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<TorsionSpec
                 band_speed: 1e-3,
                 relaxation_time: 1e-3,
             },
-            "lugre" => FrictionLaw::LuGre {
+            _ => FrictionLaw::LuGre {
                 static_ratio,
                 stribeck_speed: 0.05,
                 bristle_deflection: 1e-3,
                 bristle_damping_time: 1e-3,
                 viscous: 0.0,
             },
-            other => {
-                return Err(src.error(
-                    name.span(),
-                    "torsion.law",
-                    format!("{other:?} is not one of: coulomb, stribeck, karnopp, lugre"),
-                ));
-            }
         },
     };
     let rotary_inertia = src.quantity_or(

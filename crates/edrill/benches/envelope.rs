@@ -3,7 +3,7 @@
 //! (the sweep alone), for constant and mapped tool efficiency.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use edrill::cutting::efficiency_map::ILLUSTRATIVE_CSV;
+use edrill::cutting::efficiency_map::illustrative_points;
 use edrill::cutting::{EfficiencyMap, ToolEfficiency};
 use edrill::envelope::{StringInHole, Sweep, operating_envelope, reference};
 use edrill::rig::Rig;
@@ -18,7 +18,7 @@ fn bench(c: &mut Criterion) {
     let constant = reference::cut();
     let mut mapped = reference::cut();
     mapped.tool.efficiency =
-        ToolEfficiency::Map(EfficiencyMap::fit_csv(ILLUSTRATIVE_CSV).expect("map"));
+        ToolEfficiency::Map(EfficiencyMap::fit(&illustrative_points()).expect("map"));
     let mut group = c.benchmark_group("envelope_200x200");
     for (name, cut) in [("constant_eta", &constant), ("mapped_eta", &mapped)] {
         group.bench_function(format!("{name}/prepare_and_sweep"), |b| {

@@ -49,8 +49,6 @@ pub enum MapError {
         "the points do not determine a quadratic surface (they lie on a line or a conic, or repeat); spread them over (v, ω)"
     )]
     Degenerate,
-    #[error("line {line}: {reason}")]
-    Csv { line: usize, reason: String },
 }
 
 /// How well the surface fits its points, in η.
@@ -208,19 +206,6 @@ impl EfficiencyMap {
         Ok(map)
     }
 
-    /// Parses `advance_m_per_min,rotary_rpm,efficiency` rows (a header line, `#` comments and blank
-    /// lines allowed) and fits them; errors name the line.
-    pub fn fit_csv(text: &str) -> Result<Self, MapError> {
-        let (points, lines) = parse_csv(text)?;
-        Self::fit(&points).map_err(|e| match e {
-            MapError::EfficiencyOutOfRange { point, value } => MapError::Csv {
-                line: lines[point - 1],
-                reason: format!("efficiency {value} must lie in (0, 1]"),
-            },
-            other => other,
-        })
-    }
-
     /// The measured points the map was fitted to.
     pub fn points(&self) -> &[EfficiencyPoint] {
         &self.points
@@ -259,56 +244,28 @@ impl EfficiencyMap {
     }
 }
 
-/// Rows of `advance_m_per_min,rotary_rpm,efficiency` and the line (from 1) of each.
-pub fn parse_csv(text: &str) -> Result<(Vec<EfficiencyPoint>, Vec<usize>), MapError> {
-    let mut points = Vec::new();
-    let mut lines = Vec::new();
-    let mut header_seen = false;
-    for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
-        let row = raw.trim();
-        if row.is_empty() || row.starts_with('#') {
-            continue;
-        }
-        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-        if !header_seen && fields.iter().any(|f| f.parse::<f64>().is_err()) {
-            let expected = ["advance_m_per_min", "rotary_rpm", "efficiency"];
-            if fields != expected {
-                return Err(MapError::Csv {
-                    line,
-                    reason: format!("expected the header `{}`", expected.join(",")),
-                });
-            }
-            header_seen = true;
-            continue;
-        }
-        header_seen = true;
-        if fields.len() != 3 {
-            return Err(MapError::Csv {
-                line,
-                reason: format!("expected 3 fields, got {}", fields.len()),
-            });
-        }
-        let mut values = [0.0; 3];
-        for (k, f) in fields.iter().enumerate() {
-            values[k] = f.parse().map_err(|_| MapError::Csv {
-                line,
-                reason: format!("`{f}` is not a number"),
-            })?;
-        }
-        points.push(EfficiencyPoint {
-            advance: values[0] / 60.0,
-            rotary_speed: crate::units::rpm(values[1]),
-            efficiency: values[2],
-        });
-        lines.push(line);
-    }
-    Ok((points, lines))
+/// The shipped example data set, `scenarios/efficiency_map_illustrative.csv`, in SI: eight
+/// made-up points with the shape the paper's Figure 8 suggests (ILLUSTRATIVE, not measurements;
+/// the paper's six measured points are not published).
+pub fn illustrative_points() -> Vec<EfficiencyPoint> {
+    const ROWS: [(f64, f64, f64); 8] = [
+        (0.2, 40.0, 0.30),
+        (0.2, 80.0, 0.38),
+        (0.2, 120.0, 0.33),
+        (0.5, 40.0, 0.34),
+        (0.5, 80.0, 0.40),
+        (0.5, 120.0, 0.31),
+        (0.8, 60.0, 0.33),
+        (0.8, 100.0, 0.30),
+    ];
+    ROWS.iter()
+        .map(|&(v, w, efficiency)| EfficiencyPoint {
+            advance: v / 60.0,
+            rotary_speed: crate::units::rpm(w),
+            efficiency,
+        })
+        .collect()
 }
-
-/// The shipped example data set (illustrative, not measurements: see the file's comments).
-pub const ILLUSTRATIVE_CSV: &str =
-    include_str!("../../../../scenarios/efficiency_map_illustrative.csv");
 
 #[cfg(test)]
 mod tests {
@@ -380,16 +337,15 @@ mod tests {
     #[test]
     fn illustrative_set_fits_with_small_residuals() {
         // Eight made-up points: residuals must be non-zero (over-determined) yet within 0.02 in η.
-        let map = EfficiencyMap::fit_csv(ILLUSTRATIVE_CSV).unwrap();
+        let map = EfficiencyMap::fit(&illustrative_points()).unwrap();
         assert_eq!(map.fit.points, 8);
         assert!(map.fit.max_residual > 0.0 && map.fit.max_residual < 0.02);
         assert!(map.fit.rms_residual <= map.fit.max_residual);
-        assert!(ILLUSTRATIVE_CSV.contains("ILLUSTRATIVE"));
     }
 
     #[test]
     fn hull_flags_extrapolation() {
-        let map = EfficiencyMap::fit_csv(ILLUSTRATIVE_CSV).unwrap();
+        let map = EfficiencyMap::fit(&illustrative_points()).unwrap();
         assert!(!map.is_extrapolated(0.5 / 60.0, rpm(80.0)));
         assert!(!map.is_extrapolated(0.2 / 60.0, rpm(40.0))); // a hull vertex counts as inside
         assert!(map.is_extrapolated(1.2 / 60.0, rpm(80.0)));
@@ -402,7 +358,7 @@ mod tests {
         #[test]
         fn surface_stays_in_the_unit_interval(v in 0.0f64..0.2, w in 0.0f64..100.0) {
             // Far outside the data (up to 12 m/min, 950 rpm) η stays in (0, 1].
-            let map = EfficiencyMap::fit_csv(ILLUSTRATIVE_CSV).unwrap();
+            let map = EfficiencyMap::fit(&illustrative_points()).unwrap();
             let eta = map.efficiency(v, w);
             prop_assert!(eta > 0.0 && eta <= 1.0);
         }
@@ -435,17 +391,6 @@ mod tests {
             })
             .collect();
         assert_eq!(EfficiencyMap::fit(&line), Err(MapError::Degenerate));
-        let csv = "advance_m_per_min,rotary_rpm,efficiency\n0.2,40,0.3\n0.2,80,1.5\n";
-        assert_eq!(
-            EfficiencyMap::fit_csv(csv).unwrap_err().to_string(),
-            "line 3: efficiency 1.5 must lie in (0, 1]"
-        );
-        assert_eq!(
-            EfficiencyMap::fit_csv("advance_m_per_min,rotary_rpm,efficiency\n0.2,x,0.3\n")
-                .unwrap_err()
-                .to_string(),
-            "line 2: `x` is not a number"
-        );
     }
 
     #[test]

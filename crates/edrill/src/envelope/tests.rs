@@ -1,7 +1,7 @@
 //! The envelope against hand-computed limits, direct torque & drag runs and invariants.
 
 use super::*;
-use crate::cutting::efficiency_map::ILLUSTRATIVE_CSV;
+use crate::cutting::efficiency_map::illustrative_points;
 use crate::cutting::{EfficiencyMap, drilling_power, split_at_thrust};
 use crate::rig::{Drive, DriveCurve, Gearbox, RatedCurve};
 use crate::units::{rpm, to_rpm};
@@ -158,7 +158,7 @@ fn mapped_efficiency_is_used_and_flagged() {
     // Figure 9 analogue: the illustrative map in compact sandstone (SE 25 kWh/m³).
     let mut cut = reference::cut();
     cut.specific_energy = 25.0 * crate::soils::KWH_PER_M3;
-    let map = EfficiencyMap::fit_csv(ILLUSTRATIVE_CSV).unwrap();
+    let map = EfficiencyMap::fit(&illustrative_points()).unwrap();
     cut.tool.efficiency = ToolEfficiency::Map(map.clone());
     let env = run(&cut, &Rig::reference(), 200.0, &reference::grid());
     let best = env.best.unwrap();
@@ -265,7 +265,7 @@ proptest! {
         cut.max_k_power = 0.02;
         if mapped {
             cut.tool.efficiency =
-                ToolEfficiency::Map(EfficiencyMap::fit_csv(ILLUSTRATIVE_CSV).unwrap());
+                ToolEfficiency::Map(EfficiencyMap::fit(&illustrative_points()).unwrap());
         }
         let grid = Grid { advance_points: 30, rotary_points: 30, ..reference::grid() };
         let base = run(&cut, &rig, length, &grid);
