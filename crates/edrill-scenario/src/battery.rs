@@ -39,69 +39,12 @@
 //! `Ohm`/`mOhm` (`Ω`, `mΩ`), `F`/`kF`, `J/K`, `W/K`, and temperatures `K`, `degC` or `°C`.
 
 use crate::error::{ScenarioError, Source};
+use crate::raw::*;
 use crate::text::{Q, Sign};
 use edrill::battery::ecm::{AH, Cell, Chemistry, EcmPack, LimitPolicy, RcPair, ZERO_CELSIUS};
 use edrill::battery::{Charger, FLOATING_CHARGES, KWH, MODULAR_PACK_ENERGIES, Pack};
 use edrill::units::Dimension as D;
-use serde::Deserialize;
 use toml::Spanned;
-
-/// `[battery]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawBattery {
-    pub pack: Option<Q>,
-    pub sizes: Option<Spanned<Vec<Q>>>,
-    pub depth_of_discharge: Option<Spanned<f64>>,
-    pub state_of_health: Option<Spanned<f64>>,
-    pub charge_efficiency: Option<Spanned<f64>>,
-    pub discharge_efficiency: Option<Spanned<f64>>,
-    pub max_discharge_c_rate: Option<Spanned<f64>>,
-    pub max_charge_c_rate: Option<Spanned<f64>>,
-    pub floating_charges: Option<Spanned<Vec<Q>>>,
-    pub charger: Option<Q>,
-    pub mean_load: Option<Q>,
-    pub shift: Option<Q>,
-    pub cells: Option<Spanned<RawCells>>,
-    pub thermal: Option<Spanned<RawThermal>>,
-    pub limits: Option<Spanned<String>>,
-}
-
-/// `cells = { ... }` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawCells {
-    pub chemistry: Spanned<String>,
-    pub capacity: Q,
-    pub series: Spanned<i64>,
-    pub parallel: Spanned<i64>,
-    pub series_resistance: Option<Q>,
-    pub rc: Option<Spanned<Vec<Spanned<RawRc>>>>,
-    pub min_voltage: Option<Q>,
-    pub max_voltage: Option<Q>,
-    pub max_discharge_c_rate: Option<Spanned<f64>>,
-    pub max_charge_c_rate: Option<Spanned<f64>>,
-}
-
-/// One RC pair as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawRc {
-    pub resistance: Q,
-    pub capacitance: Q,
-}
-
-/// `thermal = { ... }` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawThermal {
-    pub heat_capacity: Option<Q>,
-    pub cooling: Option<Q>,
-    pub ambient: Option<Q>,
-    pub initial: Option<Q>,
-    pub derate_temperature: Option<Q>,
-    pub max_temperature: Option<Q>,
-}
 
 /// The validated `[battery]` section, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -185,7 +128,7 @@ fn list(
 }
 
 /// Validates `[battery]`; defaults when the section is absent.
-pub fn resolve(src: &Source, raw: Option<&Spanned<RawBattery>>) -> R<BatterySpec> {
+pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawBattery>>) -> R<BatterySpec> {
     let default = BatterySpec::default();
     let Some(raw) = raw else { return Ok(default) };
     let b = raw.get_ref();

@@ -22,32 +22,11 @@
 //! Every key is optional; the defaults are [`edrill::diesel`]'s (with their sources there).
 
 use crate::error::{ScenarioError, Source};
-use crate::text::{Q, Sign};
+use crate::raw::*;
+use crate::text::Sign;
 use edrill::diesel::{DieselRig, Engine, FuelModel, Grid};
 use edrill::units::Dimension as D;
-use serde::Deserialize;
 use toml::Spanned;
-
-/// `[compare]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawCompare {
-    pub engine_power: Option<Q>,
-    pub marginal_efficiency: Option<Spanned<f64>>,
-    pub idle_fuel: Option<Q>,
-    pub fuel_map: Option<Spanned<Vec<Spanned<Vec<Q>>>>>,
-    pub pump_efficiency: Option<Spanned<f64>>,
-    pub lines_efficiency: Option<Spanned<f64>>,
-    pub motor_efficiency: Option<Spanned<f64>>,
-    pub alternator_efficiency: Option<Spanned<f64>>,
-    pub heating_value: Option<Q>,
-    pub fuel_density: Option<Q>,
-    pub fuel_co2: Option<Q>,
-    pub fuel_price: Option<Spanned<f64>>,
-    pub grid_co2: Option<Q>,
-    pub grid_price: Option<Spanned<f64>>,
-    pub charger_efficiency: Option<Spanned<f64>>,
-}
 
 /// The validated `[compare]` section, SI.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -82,7 +61,7 @@ const ENERGY_PER_MASS: D = D::new(2, 0, -2, 0);
 const MASS_FLOW: D = D::new(0, 1, -1, 0);
 
 /// Validates `[compare]`; defaults when the section is absent.
-pub fn resolve(src: &Source, raw: Option<&Spanned<RawCompare>>) -> R<CompareSpec> {
+pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawCompare>>) -> R<CompareSpec> {
     let default = CompareSpec::default();
     let Some(raw) = raw else { return Ok(default) };
     let c = raw.get_ref();

@@ -1,13 +1,18 @@
 //! Every conversion of a validated [`Scenario`] into the model library's inputs, in one place:
 //! the string in the hole for torque & drag and the envelope, the whole job, the torsion case and
-//! the battery the job draws from.
+//! the battery the job draws from, and the design check's inputs (plan, pullback, frac-out).
 
 use crate::{Motion, Scenario};
 use edrill::battery::{BatteryError, SocCounter};
+use edrill::bore::plan::PlanInput;
 use edrill::bore::{BoreError, Station};
 use edrill::envelope::{EnvelopeError, StringInHole};
+use edrill::fracout::{FracStation, PhasePressures};
 use edrill::friction::{StringGeometry, TorqueDragInput};
+use edrill::hydraulics::return_path::PhaseReturns;
+use edrill::mission::Phase;
 use edrill::mission::{Job, StringModel};
+use edrill::pipe::RigPullInput;
 use edrill::rig::Drive;
 use edrill::torsion::ReamingCase;
 
@@ -123,5 +128,146 @@ impl Scenario {
             duration: t.duration,
             output_interval: t.output_interval,
         })
+    }
+}
+
+/// The frac-out check's stations and phases, from the bore, `[crossing]` and the job.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FracOutInputs {
+    pub stations: Vec<FracStation>,
+    pub phases: Vec<PhasePressures>,
+}
+
+impl Scenario {
+    /// The rig's side of the pullback (`edrill pullback`).
+    pub fn rig_pull_input(&self) -> Option<RigPullInput<'_>> {
+        let p = self.crossing.pullback.as_ref()?;
+        Some(RigPullInput {
+            path: &self.bore.path,
+            step: self.bore.step,
+            string: TorqueDragInput {
+                axial_speed: p.advance,
+                rotary_speed: p.rotary_speed,
+                tool_force: 0.0,
+                tool_torque: 0.0,
+                ..self.torque_drag_input()
+            },
+            reamer_force: p.reamer_force,
+            mast_capacity: self.rig.rig.mast.max_output_effort(p.advance),
+        })
+    }
+
+    /// The frac-out check's stations (about every `bore.step`, with the cover below the
+    /// ground profile) and the annular pressures of every phase of the job.
+    pub fn frac_out_inputs(&self) -> Result<FracOutInputs, String> {
+        let spec =
+            self.crossing.frac_out.as_ref().ok_or(
+                "the frac-out check needs the soil as [[soil.layers]] (see `edrill example`)",
+            )?;
+        let job = self.job.as_ref().ok_or(
+            "the frac-out check needs a [job]: its pilot, reams and pullback give the flows and holes",
+        )?;
+        let plan = edrill::bore::plan::plan(&self.plan_input()).map_err(|e| e.to_string())?;
+        let mut kept: Vec<&edrill::bore::plan::ProfilePoint> = Vec::new();
+        let last = plan.profile.len() - 1;
+        for (i, p) in plan.profile.iter().enumerate() {
+            if kept
+                .last()
+                .is_none_or(|k| p.s_m - k.s_m >= self.bore.step - 1e-9)
+                || i == last
+            {
+                kept.push(p);
+            }
+        }
+        let stations: Vec<FracStation> = kept
+            .iter()
+            .map(|p| FracStation {
+                s: p.s_m,
+                cover: p.ground_elevation_m + p.depth_m,
+            })
+            .collect();
+        let sz: Vec<(f64, f64)> = kept.iter().map(|p| (p.s_m, p.depth_m)).collect();
+        let pipe = self
+            .crossing
+            .pullback
+            .as_ref()
+            .map_or(self.string.rods().outer_diameter, |p| {
+                p.check.pipe.outer_diameter()
+            });
+        let mut phases = Vec::new();
+        let mut hole: Option<f64> = None;
+        let mut reams = 0;
+        for phase in &job.phases {
+            let Phase::Drilling(pass) = phase else {
+                continue;
+            };
+            let area = pass.tool.area().map_err(|e| e.to_string())?;
+            let flow = pass.flow.unwrap_or(pass.flow_factor * area * pass.advance);
+            let d = pass.tool.diameter();
+            use edrill::mission::state::PhaseKind as K;
+            let (name, returns) = match (pass.kind, hole) {
+                (K::PilotBore, _) => (
+                    format!("pilot {:.0} mm", d * 1e3),
+                    PhaseReturns {
+                        flow,
+                        rods_diameter: self.string.rods().outer_diameter,
+                        hole_to_rig: d,
+                        behind: None,
+                        positions: spec.positions,
+                    },
+                ),
+                (K::Reaming, Some(h)) | (K::Pullback, Some(h)) => {
+                    let (name, behind) = if pass.kind == K::Reaming {
+                        reams += 1;
+                        (
+                            format!("ream {reams} {:.0} mm", d * 1e3),
+                            (d, self.string.rods().outer_diameter),
+                        )
+                    } else {
+                        if pipe >= d {
+                            return Err(format!(
+                                "the product pipe ({:.0} mm) does not fit the pullback's hole ({:.0} mm)",
+                                pipe * 1e3,
+                                d * 1e3
+                            ));
+                        }
+                        ("pullback".to_string(), (d, pipe))
+                    };
+                    (
+                        name,
+                        PhaseReturns {
+                            flow,
+                            rods_diameter: self.string.rods().outer_diameter,
+                            hole_to_rig: h,
+                            behind: Some(behind),
+                            positions: spec.positions,
+                        },
+                    )
+                }
+                _ => continue,
+            };
+            let annular =
+                edrill::hydraulics::return_path::annular_profile(&spec.fluid, &returns, &sz)
+                    .map_err(|e| format!("{name}: {e}"))?;
+            phases.push(PhasePressures {
+                name,
+                hole_radius: 0.5 * d,
+                annular,
+            });
+            hole = Some(d);
+        }
+        Ok(FracOutInputs { stations, phases })
+    }
+
+    /// The rod-by-rod plan's input: the bore, the rods, `[crossing]`.
+    pub fn plan_input(&self) -> PlanInput<'_> {
+        PlanInput {
+            path: &self.bore.path,
+            rod_length: self.string.rods().rod_length,
+            min_bend_radius: self.string.rods().min_bend_radius,
+            ground: self.crossing.ground.clone(),
+            obstacles: self.crossing.obstacles.clone(),
+            hole_diameter: self.crossing.hole_diameter,
+        }
     }
 }

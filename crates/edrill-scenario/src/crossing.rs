@@ -53,17 +53,14 @@
 //! less than 5 % of their diameter (`pilot < 1.05·max(contact, outer diameter)`, edrill's
 //! threshold, not a standard's), both from the job. Without `groundwater_depth` the soil is dry.
 
+use crate::Bore;
 use crate::error::{ScenarioError, Source};
-use crate::raw::RawScenario;
+use crate::raw::*;
 use crate::text::{Q, Sign};
-use crate::{Bore, Scenario};
 use edrill::bore::plan::{Obstacle, PlanInput};
 use edrill::cutting::ToolFace;
-use edrill::fracout::{FracStation, PhasePressures, SoilLayer, SoilProfile, Strength};
-use edrill::friction::TorqueDragInput;
-use edrill::hydraulics::return_path::PhaseReturns;
+use edrill::fracout::{SoilLayer, SoilProfile, Strength};
 use edrill::mission::Phase;
-use edrill::pipe::RigPullInput;
 use edrill::pipe::{PE_APPARENT_MODULUS, PeGrade, PePipe, PipeSpec, PullbackCheckInput, SteelPipe};
 use edrill::pullback::{
     BOREHOLE_FRICTION, GROUND_FRICTION_SOIL, HYDROKINETIC_PRESSURE, PipeFill, ProductPipe,
@@ -71,124 +68,9 @@ use edrill::pullback::{
 };
 use edrill::rods::Rods;
 use edrill::units::Dimension as D;
-use serde::Deserialize;
 use toml::Spanned;
 
 type R<T> = Result<T, ScenarioError>;
-
-/// `[crossing]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawCrossing {
-    pub hole_diameter: Option<Q>,
-    pub ground: Option<Spanned<Vec<Spanned<RawGroundPoint>>>>,
-    pub utilities: Option<Vec<Spanned<RawUtility>>>,
-    pub pipe: Option<Spanned<RawProductPipe>>,
-    pub pullback: Option<Spanned<RawPullback>>,
-    pub frac_out: Option<Spanned<RawFracOut>>,
-}
-
-/// `[crossing.pipe]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawProductPipe {
-    pub material: Spanned<String>,
-    pub outer_diameter: Q,
-    pub dr: Option<Spanned<f64>>,
-    pub modulus: Option<Q>,
-    pub poisson: Option<Spanned<f64>>,
-    pub ovality: Option<Spanned<f64>>,
-    pub collapse_safety_factor: Option<Spanned<f64>>,
-    pub wall: Option<Q>,
-    pub grade: Option<Spanned<String>>,
-    pub smys: Option<Q>,
-    pub youngs_modulus: Option<Q>,
-    pub weight_per_length: Option<Q>,
-    pub fill: Option<Spanned<String>>,
-}
-
-/// `[crossing.pullback]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawPullback {
-    pub duration: Option<Q>,
-    pub ground_friction: Option<Spanned<f64>>,
-    pub borehole_friction: Option<Spanned<f64>>,
-    pub hydrokinetic_pressure: Option<Q>,
-    pub surface_length: Option<Q>,
-    pub hole_diameter: Option<Q>,
-    pub bend_radius: Option<Q>,
-    pub geometry: Option<Spanned<RawGeometry>>,
-    pub samples: Option<Spanned<i64>>,
-}
-
-/// F1962's geometry as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawGeometry {
-    pub pipe_side_angle: Q,
-    pub rig_side_angle: Q,
-    pub depth: Q,
-    pub surface_length: Q,
-    pub pipe_side_length: Q,
-    pub level_length: Q,
-    pub rig_side_length: Q,
-}
-
-/// `[crossing.frac_out]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawFracOut {
-    pub groundwater_depth: Option<Q>,
-    pub required_safety_factor: Option<Spanned<f64>>,
-    pub fluid: Option<Spanned<RawFracFluid>>,
-    pub positions: Option<Spanned<i64>>,
-}
-
-/// The drilling fluid's rheology for the annular pressures.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawFracFluid {
-    pub rheology: Spanned<String>,
-    pub plastic_viscosity: Option<Q>,
-    pub yield_point: Option<Q>,
-    pub consistency: Option<Spanned<f64>>,
-    pub flow_index: Option<Spanned<f64>>,
-}
-
-/// One `[[soil.layers]]` entry as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawLayer {
-    pub name: Option<Spanned<String>>,
-    pub top: Q,
-    pub unit_weight: Q,
-    pub undrained_strength: Option<Q>,
-    pub cohesion: Option<Q>,
-    pub friction_angle: Option<Q>,
-    pub shear_modulus: Q,
-}
-
-/// One point of the ground profile.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawGroundPoint {
-    pub distance: Q,
-    pub elevation: Q,
-}
-
-/// A utility or obstacle in the profile plane.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawUtility {
-    pub name: Option<Spanned<String>>,
-    pub distance: Q,
-    pub depth: Q,
-    pub to_distance: Option<Q>,
-    pub to_depth: Option<Q>,
-    pub diameter: Option<Q>,
-    pub clearance: Q,
-}
 
 /// The validated `[crossing]` section, SI.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -923,7 +805,7 @@ fn job_hole(job: Option<&crate::job::JobSpec>) -> Option<f64> {
 }
 
 /// Validates `[crossing]` (defaults when absent) against the bore it describes.
-pub fn resolve(
+pub(crate) fn resolve(
     src: &Source,
     raw: &RawScenario,
     bore: &Bore,
@@ -1061,147 +943,6 @@ pub fn resolve(
     }
     let warnings = sizing_warnings(&spec, rods, job);
     Ok(CrossingSpec { warnings, ..spec })
-}
-
-/// The frac-out check's stations and phases, from the bore, `[crossing]` and the job.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FracOutInputs {
-    pub stations: Vec<FracStation>,
-    pub phases: Vec<PhasePressures>,
-}
-
-impl Scenario {
-    /// The rig's side of the pullback (`edrill pullback`).
-    pub fn rig_pull_input(&self) -> Option<RigPullInput<'_>> {
-        let p = self.crossing.pullback.as_ref()?;
-        Some(RigPullInput {
-            path: &self.bore.path,
-            step: self.bore.step,
-            string: TorqueDragInput {
-                axial_speed: p.advance,
-                rotary_speed: p.rotary_speed,
-                tool_force: 0.0,
-                tool_torque: 0.0,
-                ..self.torque_drag_input()
-            },
-            reamer_force: p.reamer_force,
-            mast_capacity: self.rig.rig.mast.max_output_effort(p.advance),
-        })
-    }
-
-    /// The frac-out check's stations (about every `bore.step`, with the cover below the
-    /// ground profile) and the annular pressures of every phase of the job.
-    pub fn frac_out_inputs(&self) -> Result<FracOutInputs, String> {
-        let spec =
-            self.crossing.frac_out.as_ref().ok_or(
-                "the frac-out check needs the soil as [[soil.layers]] (see `edrill example`)",
-            )?;
-        let job = self.job.as_ref().ok_or(
-            "the frac-out check needs a [job]: its pilot, reams and pullback give the flows and holes",
-        )?;
-        let plan = edrill::bore::plan::plan(&self.plan_input()).map_err(|e| e.to_string())?;
-        let mut kept: Vec<&edrill::bore::plan::ProfilePoint> = Vec::new();
-        let last = plan.profile.len() - 1;
-        for (i, p) in plan.profile.iter().enumerate() {
-            if kept
-                .last()
-                .is_none_or(|k| p.s_m - k.s_m >= self.bore.step - 1e-9)
-                || i == last
-            {
-                kept.push(p);
-            }
-        }
-        let stations: Vec<FracStation> = kept
-            .iter()
-            .map(|p| FracStation {
-                s: p.s_m,
-                cover: p.ground_elevation_m + p.depth_m,
-            })
-            .collect();
-        let sz: Vec<(f64, f64)> = kept.iter().map(|p| (p.s_m, p.depth_m)).collect();
-        let pipe = self
-            .crossing
-            .pullback
-            .as_ref()
-            .map_or(self.string.rods().outer_diameter, |p| {
-                p.check.pipe.outer_diameter()
-            });
-        let mut phases = Vec::new();
-        let mut hole: Option<f64> = None;
-        let mut reams = 0;
-        for phase in &job.phases {
-            let Phase::Drilling(pass) = phase else {
-                continue;
-            };
-            let area = pass.tool.area().map_err(|e| e.to_string())?;
-            let flow = pass.flow.unwrap_or(pass.flow_factor * area * pass.advance);
-            let d = pass.tool.diameter();
-            use edrill::mission::state::PhaseKind as K;
-            let (name, returns) = match (pass.kind, hole) {
-                (K::PilotBore, _) => (
-                    format!("pilot {:.0} mm", d * 1e3),
-                    PhaseReturns {
-                        flow,
-                        rods_diameter: self.string.rods().outer_diameter,
-                        hole_to_rig: d,
-                        behind: None,
-                        positions: spec.positions,
-                    },
-                ),
-                (K::Reaming, Some(h)) | (K::Pullback, Some(h)) => {
-                    let (name, behind) = if pass.kind == K::Reaming {
-                        reams += 1;
-                        (
-                            format!("ream {reams} {:.0} mm", d * 1e3),
-                            (d, self.string.rods().outer_diameter),
-                        )
-                    } else {
-                        if pipe >= d {
-                            return Err(format!(
-                                "the product pipe ({:.0} mm) does not fit the pullback's hole ({:.0} mm)",
-                                pipe * 1e3,
-                                d * 1e3
-                            ));
-                        }
-                        ("pullback".to_string(), (d, pipe))
-                    };
-                    (
-                        name,
-                        PhaseReturns {
-                            flow,
-                            rods_diameter: self.string.rods().outer_diameter,
-                            hole_to_rig: h,
-                            behind: Some(behind),
-                            positions: spec.positions,
-                        },
-                    )
-                }
-                _ => continue,
-            };
-            let annular =
-                edrill::hydraulics::return_path::annular_profile(&spec.fluid, &returns, &sz)
-                    .map_err(|e| format!("{name}: {e}"))?;
-            phases.push(PhasePressures {
-                name,
-                hole_radius: 0.5 * d,
-                annular,
-            });
-            hole = Some(d);
-        }
-        Ok(FracOutInputs { stations, phases })
-    }
-
-    /// The rod-by-rod plan's input: the bore, the rods, `[crossing]`.
-    pub fn plan_input(&self) -> PlanInput<'_> {
-        PlanInput {
-            path: &self.bore.path,
-            rod_length: self.string.rods().rod_length,
-            min_bend_radius: self.string.rods().min_bend_radius,
-            ground: self.crossing.ground.clone(),
-            obstacles: self.crossing.obstacles.clone(),
-            hole_diameter: self.crossing.hole_diameter,
-        }
-    }
 }
 
 #[cfg(test)]

@@ -12,76 +12,15 @@
 //! Passes run in that order, a tool change before each ream and before the pullback.
 
 use crate::error::{ScenarioError, Source};
+use crate::raw::*;
 use crate::text::{Q, Sign};
 use edrill::cutting::ToolFace;
 use edrill::mission::state::PhaseKind;
 use edrill::mission::{Handling, Pass, Phase, SiteMove, Traction};
 use edrill::units::Dimension as D;
-use serde::Deserialize;
 use toml::Spanned;
 
 type R<T> = Result<T, ScenarioError>;
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawJob {
-    pub control_step: Option<Q>,
-    pub auxiliaries: Option<Q>,
-    pub installation: Option<Spanned<RawSiteMove>>,
-    pub pilot: Option<Spanned<RawPass>>,
-    pub reaming: Option<Vec<Spanned<RawPass>>>,
-    pub pullback: Option<Spanned<RawPass>>,
-    pub tool_change: Option<Q>,
-    pub uninstall: Option<Spanned<RawSiteMove>>,
-    pub handling: Option<Spanned<RawHandling>>,
-    /// Efficiency of the traction drives, grid to sprocket (the other drives are in `[drives]`).
-    pub traction_efficiency: Option<Spanned<f64>>,
-    /// `quasi-static` (default, fast) or `dynamic` (the lumped torsional string while reaming).
-    pub string: Option<Spanned<String>>,
-    /// Lumped inertias of the dynamic string (default 5).
-    pub string_elements: Option<Spanned<i64>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawSiteMove {
-    pub distance: Q,
-    pub speed: Option<Q>,
-    pub traction_power: Option<Q>,
-    pub anchoring_time: Option<Q>,
-    pub anchoring_power: Option<Q>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawPass {
-    pub diameter: Option<Q>,
-    pub advance: Q,
-    pub rotary_speed: Q,
-    pub thrust: Option<Q>,
-    pub flow_factor: Option<Spanned<f64>>,
-    pub flow: Option<Q>,
-    pub efficiency: Option<Spanned<f64>>,
-    pub specific_energy: Option<Q>,
-    /// The product pipe pulled in behind the tool (pullback only).
-    pub pipe: Option<Spanned<RawPipe>>,
-}
-
-/// A product pipe, for the ASTM F1962 pull.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawPipe {
-    pub outer_diameter: Q,
-    pub inner_diameter: Q,
-    pub weight_per_length: Q,
-    /// `empty` (default) or `water`.
-    pub fill: Option<Spanned<String>>,
-    /// Pipe laid on the surface beyond the bore's length.
-    pub surface_length: Option<Q>,
-    pub ground_friction: Option<Spanned<f64>>,
-    pub borehole_friction: Option<Spanned<f64>>,
-    pub hydrokinetic_pressure: Option<Q>,
-}
 
 /// What a job needs from the rest of the scenario.
 pub struct JobContext<'a> {
@@ -94,19 +33,6 @@ pub struct JobContext<'a> {
     pub fluid_density: f64,
     /// c_hidr of `[pump]`, the default of every pass.
     pub flow_ratio: f64,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawHandling {
-    pub break_time: Option<Q>,
-    pub make_time: Option<Q>,
-    pub joint_torque: Option<Q>,
-    pub joint_speed: Option<Q>,
-    pub loader_time: Option<Q>,
-    pub loader_power: Option<Q>,
-    pub mast_return_speed: Option<Q>,
-    pub carriage_force: Option<Q>,
 }
 
 /// The job's data that is not in the rest of the scenario.
@@ -441,7 +367,7 @@ fn pipe_pull(
     Pullback::new(input).map_err(|e| src.error(raw.span(), field, e.to_string()))
 }
 
-pub fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> R<JobSpec> {
+pub(crate) fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> R<JobSpec> {
     let j = raw.get_ref();
     let mut phases = Vec::new();
     if let Some(m) = &j.installation {

@@ -1,10 +1,17 @@
 //! Scenario files for edrill: TOML with quantities written as strings with units (`"73 mm"`,
-//! `"35 bar"`), read in two stages (ripgrep's habit): a faithful raw parse ([`raw`]) that refuses
+//! `"35 bar"`), read in two stages (ripgrep's habit): a faithful raw parse (`raw`) that refuses
 //! unknown keys, then a validated SI [`Scenario`] whose every refusal names the file, the line, the
 //! field and what was expected ([`ScenarioError`]).
 //!
-//! This crate reads the scenario file and the files it names (a survey CSV); the model library
-//! never does.
+//! The layout, in the direction a value travels:
+//! - `raw`: the whole file format as serde structs, one place (private; it imports nothing but
+//!   `text`, so no module depends on it in a circle);
+//! - `files`: the data files a scenario names (survey, efficiency map), parsed into points;
+//! - `resolve` (the core sections) and one module per further section (`power`, `job`, `battery`,
+//!   `torsion`, `tracks`, `crossing`, `compare`): each validates its section into a spec;
+//! - `convert`: every conversion of a [`Scenario`] into the model library's inputs.
+//!
+//! This crate reads the scenario file and the files it names; the model library never does.
 
 pub mod battery;
 pub mod compare;
@@ -15,7 +22,7 @@ mod examples;
 mod files;
 pub mod job;
 pub mod power;
-pub mod raw;
+mod raw;
 mod resolve;
 mod text;
 pub mod torsion;

@@ -1,10 +1,10 @@
 //! Scenario sections for cutting power and the operating envelope: `[tool]`, `[pump]`,
-//! `[drives]`, `[envelope]` (and the optional `specific_energy` of `[soil]`). Raw serde structs,
-//! then validated edrill inputs; every refusal names the file, line and field.
+//! `[drives]`, `[envelope]` (and the optional `specific_energy` of `[soil]`), validated into
+//! edrill inputs; every refusal names the file, line and field.
 
 use crate::Motion;
 use crate::error::{ScenarioError, Source};
-use crate::raw::{RawScenario, RawSoil};
+use crate::raw::*;
 use crate::text::{Q, Sign};
 use edrill::cutting::{EfficiencyMap, EfficiencyPoint, Tool, ToolEfficiency, ToolFace};
 use edrill::envelope::{self, Grid, Operation};
@@ -13,113 +13,10 @@ use edrill::rig::Rig;
 use edrill::rig::{Drive, DriveCurve, Gearbox, RatedCurve, TabulatedCurve};
 use edrill::soils::{Soil, SoilLibrary};
 use edrill::units::{Dimension as D, rpm};
-use serde::Deserialize;
 use std::path::Path;
 use toml::Spanned;
 
 type R<T> = Result<T, ScenarioError>;
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawTool {
-    /// `reamer` or `pilot`.
-    pub kind: Spanned<String>,
-    pub diameter: Q,
-    pub pilot_diameter: Option<Q>,
-    pub min_rotary_speed: Q,
-    pub max_rotary_speed: Q,
-    /// Constant η_tool (default 0.35).
-    pub efficiency: Option<Spanned<f64>>,
-    /// CSV `advance_m_per_min,rotary_rpm,efficiency`, relative to the scenario file.
-    pub efficiency_map_file: Option<Spanned<String>>,
-    pub efficiency_points: Option<Spanned<Vec<Spanned<RawEfficiencyPoint>>>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawEfficiencyPoint {
-    pub advance: Q,
-    pub rotary_speed: Q,
-    pub efficiency: Spanned<f64>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawPump {
-    pub max_flow: Q,
-    pub max_pressure: Q,
-    pub max_power: Q,
-    pub efficiency: Option<Spanned<f64>>,
-    /// c_hidr (default 4).
-    pub flow_ratio: Option<Spanned<f64>>,
-    /// The paper's law: base pressure plus a loss per metre of rods in the hole.
-    pub base_pressure: Option<Q>,
-    pub pressure_per_metre: Option<Q>,
-    /// Or a circulation model.
-    pub circuit: Option<Spanned<RawCircuit>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawCircuit {
-    pub hole_diameter: Q,
-    pub nozzle_area: Q,
-    pub discharge_coefficient: Option<Spanned<f64>>,
-    pub surface_loss: Option<Q>,
-    /// `bingham` or `power-law`.
-    pub rheology: Spanned<String>,
-    pub plastic_viscosity: Option<Q>,
-    pub yield_point: Option<Q>,
-    /// Power-law consistency K in Pa·sⁿ (a plain number: its unit depends on n).
-    pub consistency: Option<Spanned<f64>>,
-    pub flow_index: Option<Spanned<f64>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawDrives {
-    pub rotary: Option<Spanned<RawDrive>>,
-    pub mast: Option<Spanned<RawDrive>>,
-    pub pump: Option<Spanned<RawDrive>>,
-}
-
-/// A drive given by its curve at the output: constant effort to the base speed then constant
-/// power (`rated_effort`, `base_speed`, `max_speed`) or tabulated (`curve`).
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawDrive {
-    pub rated_effort: Option<Q>,
-    pub base_speed: Option<Q>,
-    pub max_speed: Option<Q>,
-    pub curve: Option<Spanned<Vec<Spanned<RawCurvePoint>>>>,
-    /// Motor speed per output speed (rad/rad; rad/m for the mast).
-    pub gear_ratio: Option<Spanned<f64>>,
-    pub gear_efficiency: Option<Spanned<f64>>,
-    pub motor_efficiency: Option<Spanned<f64>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawCurvePoint {
-    pub speed: Q,
-    pub effort: Q,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawEnvelope {
-    /// Thrusts on the tool face (default: the operation's tool force).
-    pub thrust: Option<Vec<Q>>,
-    /// String lengths in the hole (default: the operation's tool position).
-    pub lengths: Option<Vec<Q>>,
-    pub max_k_power: Option<Spanned<f64>>,
-    pub advance_min: Option<Q>,
-    pub advance_max: Option<Q>,
-    pub advance_points: Option<Spanned<i64>>,
-    pub rotary_min: Option<Q>,
-    pub rotary_max: Option<Q>,
-    pub rotary_points: Option<Spanned<i64>>,
-}
 
 /// Validated power and envelope inputs.
 #[derive(Debug, Clone)]
@@ -170,7 +67,7 @@ pub struct RigSpec {
     pub flow_ratio: f64,
 }
 
-pub fn rig(
+pub(crate) fn rig(
     src: &Source,
     raw: &RawScenario,
     rods: &edrill::rods::Rods,
@@ -217,7 +114,7 @@ pub fn rig(
 }
 
 /// The `[tool]` and `[envelope]` sections, when `[tool]` is given.
-pub fn resolve(
+pub(crate) fn resolve(
     src: &Source,
     raw: &RawScenario,
     operation: &crate::OperatingPoint,

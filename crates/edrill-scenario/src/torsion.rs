@@ -29,39 +29,13 @@
 //! Every key is optional; the defaults are those of `edrill::torsion::ReamingCase::reference`.
 
 use crate::error::{ScenarioError, Source};
-use crate::text::{Q, Sign};
+use crate::raw::*;
+use crate::text::Sign;
 use edrill::cutting::ToolFace;
 use edrill::friction::laws::{Band, FrictionLaw};
 use edrill::torsion::{BinghamMud, FeedBackOff, ReamingCase, StringDynamics};
 use edrill::units::Dimension as D;
-use serde::Deserialize;
 use toml::Spanned;
-
-/// `[torsion]` as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawTorsion {
-    pub elements: Option<Spanned<i64>>,
-    pub reamer_diameter: Option<Q>,
-    pub pilot_diameter: Option<Q>,
-    pub tool_inertia: Option<Q>,
-    pub damping_ratio: Option<Spanned<f64>>,
-    pub efficiency: Option<Spanned<f64>>,
-    pub k_power: Option<Spanned<f64>>,
-    pub law: Option<Spanned<String>>,
-    pub static_ratio: Option<Spanned<f64>>,
-    pub rotary_inertia: Option<Q>,
-    pub carriage_mass: Option<Q>,
-    pub duration: Option<Q>,
-    pub output_interval: Option<Q>,
-    pub axial_compliance: Option<bool>,
-    pub tool_mass: Option<Q>,
-    pub mud: Option<bool>,
-    pub mud_plastic_viscosity: Option<Q>,
-    pub mud_yield_stress: Option<Q>,
-    pub soft_torque: Option<bool>,
-    pub feed_back_off: Option<bool>,
-}
 
 /// The validated `[torsion]` section, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -119,7 +93,7 @@ impl Default for TorsionSpec {
 type R<T> = Result<T, ScenarioError>;
 
 /// Validates `[torsion]`; defaults when the section is absent.
-pub fn resolve(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<TorsionSpec> {
+pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<TorsionSpec> {
     let d = TorsionSpec::default();
     let Some(raw) = raw else { return Ok(d) };
     let t = raw.get_ref();

@@ -20,47 +20,13 @@
 //! Every value outside its physical range is refused at its line, naming the field.
 
 use crate::error::{ScenarioError, Source};
+use crate::raw::*;
 use crate::text::{Q, Sign};
 use edrill::tracks::soil::SoilError;
 use edrill::tracks::vehicle::SimulationError;
 use edrill::tracks::{Command, Manoeuvre, TerrainSoil, Vehicle};
 use edrill::units::Dimension as D;
-use serde::Deserialize;
 use toml::Spanned;
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawTracks {
-    pub mass: Option<Q>,
-    pub gauge: Option<Q>,
-    pub track_width: Option<Q>,
-    pub track_length: Option<Q>,
-    pub sprocket_radius: Option<Q>,
-    pub motor_power: Option<Q>,
-    pub motor_max_speed: Option<Q>,
-    pub gear_ratio: Option<Spanned<f64>>,
-    pub lateral_resistance: Option<Spanned<f64>>,
-    pub manoeuvre: Option<Spanned<String>>,
-    pub speed: Option<Q>,
-    pub slope_percent: Option<Spanned<f64>>,
-    pub duration: Option<Q>,
-    pub radius: Option<Q>,
-    pub yaw_rate: Option<Q>,
-    pub transit_distance: Option<Q>,
-    pub soil: Option<Spanned<RawTerrainSoil>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawTerrainSoil {
-    pub preset: Option<Spanned<String>>,
-    pub n: Option<Spanned<f64>>,
-    pub k_c: Option<Spanned<f64>>,
-    pub k_phi: Option<Spanned<f64>>,
-    pub cohesion: Option<Q>,
-    pub friction_angle: Option<Q>,
-    pub shear_modulus: Option<Q>,
-}
 
 /// Manoeuvre overrides given in the scenario (SI), applied to the chosen manoeuvre.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -145,7 +111,7 @@ impl TracksSpec {
 type R<T> = Result<T, ScenarioError>;
 
 /// Validates the section.
-pub fn resolve(src: &Source, raw: &Spanned<RawTracks>) -> R<TracksSpec> {
+pub(crate) fn resolve(src: &Source, raw: &Spanned<RawTracks>) -> R<TracksSpec> {
     let t = raw.get_ref();
     let base = Vehicle::reference();
     let q = |q: &Option<Q>, key: &str, dim: D, example: &str, default: f64| {
