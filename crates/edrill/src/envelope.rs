@@ -54,22 +54,34 @@ const SLIP_TABLE_POINTS: usize = 65;
 pub enum Constraint {
     /// `k_power` above its bound (or the thrust alone takes more than the cut needs).
     KPower,
+    /// Rotary speed below the tool's lowest allowed speed.
     ToolMinSpeed,
+    /// Rotary speed above the tool's highest allowed speed.
     ToolMaxSpeed,
+    /// Pump flow `Q = c_hidr·A·v` above the pump's rated flow.
     PumpFlow,
+    /// Circulation pressure above the pump's pressure limit.
     PumpPressure,
+    /// Pump shaft power `Q·Δp/η_pump` above the pump's largest shaft power.
     PumpPower,
+    /// Rotary load torque (cut + wall friction) above the rotary drive's torque curve.
     RotaryTorque,
+    /// Rotary shaft power above the rotary drive's power limit.
     RotaryPower,
+    /// Rotary speed above the rotary drive's highest speed.
     RotarySpeed,
+    /// Mast force `|F_rig|` above the mast drive's force curve.
     MastForce,
+    /// Mast power above the mast drive's power limit.
     MastPower,
+    /// Advance speed above the mast drive's highest speed.
     MastSpeed,
     /// Not a limit: the best point is the fastest the sweep tried.
     SweepLimit,
 }
 
 impl Constraint {
+    /// Short human-readable name of the constraint, e.g. "rotary power".
     pub fn label(self) -> &'static str {
         match self {
             Constraint::KPower => "k_power bound",
@@ -102,11 +114,13 @@ pub enum Operation {
 /// The cut (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cut {
+    /// The tool: face (pilot or reamer), efficiency η_tool and rotary speed window.
     pub tool: Tool,
     /// Specific energy SE, Pa.
     pub specific_energy: f64,
     /// Thrust on the tool face P, N (≥ 0).
     pub thrust: f64,
+    /// Whether the string is pulled (reaming) or pushed (pilot); sets the sign of the tool force.
     pub operation: Operation,
     /// `c_hidr`: fluid volume per excavated volume.
     pub flow_ratio: f64,
@@ -117,6 +131,7 @@ pub struct Cut {
 /// The string in the hole for one length L.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StringInHole {
+    /// Stations of the string from the rig to the tool, for the soft-string model.
     pub geometry: StringGeometry,
     /// Measured length of rods in the hole, m.
     pub length: f64,
@@ -148,11 +163,15 @@ impl StringInHole {
 pub struct Grid {
     /// m/s
     pub advance_min: f64,
+    /// Highest advance speed, m/s.
     pub advance_max: f64,
+    /// Number of advance speeds, evenly spaced from `advance_min` to `advance_max` (1: `advance_min` only).
     pub advance_points: usize,
     /// rad/s
     pub rotary_min: f64,
+    /// Highest rotary speed, rad/s.
     pub rotary_max: f64,
+    /// Number of rotary speeds, evenly spaced from `rotary_min` to `rotary_max` (1: `rotary_min` only).
     pub rotary_points: usize,
 }
 
@@ -170,23 +189,43 @@ impl Grid {
 /// Why an envelope was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EnvelopeError {
+    /// An input is zero, negative, NaN or infinite.
     #[error("{what} must be positive and finite, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A grid axis is empty or has `min` ≤ 0 or `min` > `max`.
     #[error(
         "grid {what}: need 0 < min ≤ max and at least one point, got [{min}, {max}] × {points}"
     )]
     BadGrid {
+        /// Which axis: "advance" or "rotary".
         what: &'static str,
+        /// Its lowest value (m/s or rad/s).
         min: f64,
+        /// Its highest value (m/s or rad/s).
         max: f64,
+        /// Its number of points.
         points: usize,
     },
+    /// The string length asked for is negative or longer than the bore path.
     #[error("string length {length} m lies outside the bore path (0 to {path} m)")]
-    LengthOutsidePath { length: f64, path: f64 },
+    LengthOutsidePath {
+        /// String length asked for, m.
+        length: f64,
+        /// Length of the bore path, m.
+        path: f64,
+    },
+    /// The tool or the cutting inputs are invalid.
     #[error(transparent)]
     Cutting(#[from] CuttingError),
+    /// The pressure model is invalid.
     #[error(transparent)]
     Hydraulics(#[from] HydraulicsError),
+    /// The bore path could not be cut into stations.
     #[error(transparent)]
     Bore(#[from] BoreError),
 }
@@ -198,11 +237,13 @@ pub struct PointLoads {
     pub advance: f64,
     /// rad/s
     pub rotary_speed: f64,
+    /// Tool efficiency η_tool at this (v, ω), in (0, 1].
     pub tool_efficiency: f64,
     /// W
     pub drilling_power: f64,
     /// Torque at the tool, N·m.
     pub cutting_torque: f64,
+    /// `k_power = W_md/W_rd`, the mast's share of the cutting power over the rotary's, dimensionless.
     pub k_power: f64,
     /// Rotary torque at the rig, N·m.
     pub rotary_torque: f64,
@@ -212,11 +253,15 @@ pub struct PointLoads {
     pub mast_force: f64,
     /// m³/s
     pub flow: f64,
+    /// Circulation pressure at the pump and its parts, Pa.
     pub pressure: CirculationPressure,
     /// Electrical inputs, W.
     pub rotary_electric: f64,
+    /// Mast electrical input, W.
     pub mast_electric: f64,
+    /// Pump electrical input, W.
     pub pump_electric: f64,
+    /// Rotary + mast + pump electrical input, W.
     pub total_electric: f64,
     /// The efficiency map is used outside its data's hull here.
     pub extrapolated: bool,
@@ -225,6 +270,7 @@ pub struct PointLoads {
 /// The fastest feasible point.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct BestPoint {
+    /// All loads at the best point.
     pub loads: PointLoads,
     /// Lowest and highest feasible rotary speed at the best advance, rad/s.
     pub rotary_range: (f64, f64),
@@ -235,7 +281,9 @@ pub struct BestPoint {
 /// The feasible region over the grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OperatingEnvelope {
+    /// Thrust on the tool face P, N.
     pub thrust: f64,
+    /// Measured length of rods in the hole L, m.
     pub string_length: f64,
     /// m/s, increasing.
     pub advance_speeds: Vec<f64>,
@@ -243,14 +291,17 @@ pub struct OperatingEnvelope {
     pub rotary_speeds: Vec<f64>,
     /// Row-major `[i_v·n_ω + j_ω]`: `None` feasible, else the most exceeded constraint.
     pub status: Vec<Option<Constraint>>,
+    /// The fastest feasible point, `None` if no grid point is feasible.
     pub best: Option<BestPoint>,
 }
 
 impl OperatingEnvelope {
+    /// Status of grid point (`i_advance`, `j_rotary`): `None` feasible, else the most exceeded constraint.
     pub fn status_at(&self, i_advance: usize, j_rotary: usize) -> Option<Constraint> {
         self.status[i_advance * self.rotary_speeds.len() + j_rotary]
     }
 
+    /// Number of feasible grid points.
     pub fn feasible_count(&self) -> usize {
         self.status.iter().filter(|s| s.is_none()).count()
     }
@@ -278,6 +329,7 @@ fn positive(what: &'static str, value: f64) -> Result<(), EnvelopeError> {
 }
 
 impl<'a> Sweep<'a> {
+    /// Prepares the sweep for one (P, L): checks the inputs and tabulates the string's friction loads against the slip direction.
     pub fn new(
         cut: &'a Cut,
         rig: &'a Rig,

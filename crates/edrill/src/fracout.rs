@@ -39,19 +39,29 @@ pub const WATER_UNIT_WEIGHT: f64 = 1000.0 * GRAVITY;
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum Strength {
     /// Cohesive, undrained: strength c_u, Pa.
-    Undrained { undrained_strength: f64 },
+    Undrained {
+        /// Undrained shear strength c_u, Pa.
+        undrained_strength: f64,
+    },
     /// Granular or c-φ, drained: cohesion c (Pa, may be 0) and friction angle φ (rad, > 0).
-    Drained { cohesion: f64, friction_angle: f64 },
+    Drained {
+        /// Cohesion c, Pa (may be 0).
+        cohesion: f64,
+        /// Friction angle φ, rad (> 0).
+        friction_angle: f64,
+    },
 }
 
 /// One soil layer, from its top down to the next layer's top.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SoilLayer {
+    /// Name of the layer (for output only).
     pub name: String,
     /// Depth of its top below the ground, m (the first layer's is 0).
     pub top_depth: f64,
     /// Total unit weight γ, N/m³.
     pub unit_weight: f64,
+    /// Shear strength: undrained (c_u) or drained (c, φ); selects the Delft formula.
     pub strength: Strength,
     /// Shear modulus G, Pa.
     pub shear_modulus: f64,
@@ -60,6 +70,7 @@ pub struct SoilLayer {
 /// The soil along the bore.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SoilProfile {
+    /// Layers from the ground down, tops increasing (the first at 0 m).
     pub layers: Vec<SoilLayer>,
     /// Depth of the groundwater table below the ground, m (negative: standing water above it).
     pub groundwater_depth: f64,
@@ -68,33 +79,57 @@ pub struct SoilProfile {
 /// Why a frac-out input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FracOutError {
+    /// The soil profile has no layer.
     #[error("the soil profile needs at least one layer")]
     NoLayers,
+    /// The first layer's top is not at the ground.
     #[error("layer {index}: the first layer's top must be at the ground (0 m), got {value} m")]
-    FirstTop { index: usize, value: f64 },
+    FirstTop {
+        /// Index of the layer (0).
+        index: usize,
+        /// Its top depth, m.
+        value: f64,
+    },
+    /// A layer's top does not lie below the previous layer's.
     #[error("layer {index}: top {value} m does not lie below the previous layer's {previous} m")]
     NotIncreasing {
+        /// Index of the layer.
         index: usize,
+        /// Its top depth, m.
         value: f64,
+        /// The previous layer's top depth, m.
         previous: f64,
     },
+    /// A layer's property is out of range (e.g. a non-positive unit weight or shear modulus).
     #[error("layer {index}: {what} must be {expected}, got {value}")]
     Bad {
+        /// Index of the layer.
         index: usize,
+        /// Name of the property.
         what: &'static str,
+        /// What it must be, as text.
         expected: &'static str,
+        /// The value given.
         value: f64,
     },
+    /// An input of the check (not of a layer) is out of range.
     #[error("{what} must be {expected}, got {value}")]
     BadValue {
+        /// Name of the input.
         what: &'static str,
+        /// What it must be, as text.
         expected: &'static str,
+        /// The value given.
         value: f64,
     },
+    /// A phase's list of annular pressures does not have one value per station.
     #[error("phase {phase:?} has {got} annular pressures for {stations} stations")]
     Mismatch {
+        /// Name of the phase.
         phase: String,
+        /// Number of annular pressures given.
         got: usize,
+        /// Number of stations.
         stations: usize,
     },
 }
@@ -119,6 +154,7 @@ fn check(
 }
 
 impl SoilProfile {
+    /// Checks the layers (at least one, the first at 0 m, tops increasing, properties in range).
     pub fn validate(&self) -> Result<(), FracOutError> {
         if self.layers.is_empty() {
             return Err(FracOutError::NoLayers);
@@ -265,6 +301,7 @@ pub struct FracStation {
 /// One phase's annular pressures at the stations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PhasePressures {
+    /// Name of the phase (e.g. "pilot", "reaming").
     pub name: String,
     /// Radius of the hole in this phase, m.
     pub hole_radius: f64,
@@ -275,12 +312,15 @@ pub struct PhasePressures {
 /// One row of the result.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FracRow {
+    /// Name of the phase.
     pub phase: String,
+    /// Measured length of the station from the entry, m.
     pub s_m: f64,
     /// Cover, m.
     pub depth_m: f64,
     /// Delft limit pressure, Pa (`None` where the method does not apply).
     pub allowable_pressure_pa: Option<f64>,
+    /// Annular pressure of the phase at the station, Pa (gauge).
     pub annular_pressure_pa: f64,
     /// `allowable/annular` (`None` where either is missing or the annular pressure is nil).
     pub safety_factor: Option<f64>,
@@ -289,8 +329,11 @@ pub struct FracRow {
 /// A phase's lowest factor.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PhaseSummary {
+    /// Name of the phase.
     pub phase: String,
+    /// Lowest safety factor over the phase's stations (`None` where no station has one).
     pub min_safety_factor: Option<f64>,
+    /// Measured length where it occurs, m.
     pub at_s_m: Option<f64>,
     /// Below the required factor.
     pub below_required: bool,
@@ -299,11 +342,17 @@ pub struct PhaseSummary {
 /// The frac-out check.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct FracOut {
+    /// Safety factor the check requires (allowable/annular).
     pub required_safety_factor: f64,
+    /// Lowest safety factor over all phases and stations.
     pub min_safety_factor: Option<f64>,
+    /// Measured length where it occurs, m.
     pub min_at_s_m: Option<f64>,
+    /// Phase where it occurs.
     pub min_phase: Option<String>,
+    /// Each phase's lowest factor.
     pub phases: Vec<PhaseSummary>,
+    /// Every station of every phase.
     pub stations: Vec<FracRow>,
 }
 

@@ -6,23 +6,36 @@
 
 // `!(x > 0.0)` is how a NaN input is refused along with the out-of-range ones.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![warn(missing_docs)]
 
+#[allow(missing_docs)]
 pub mod battery;
+#[allow(missing_docs)]
 pub mod bore;
+#[allow(missing_docs)]
 pub mod cutting;
+#[allow(missing_docs)]
 pub mod diesel;
 pub mod envelope;
 pub mod fracout;
+#[allow(missing_docs)]
 pub mod friction;
 pub mod hydraulics;
+#[allow(missing_docs)]
 pub mod mission;
 mod ode;
 pub mod pipe;
 pub mod pullback;
+#[allow(missing_docs)]
 pub mod rig;
+#[allow(missing_docs)]
 pub mod rods;
+#[allow(missing_docs)]
 pub mod soils;
+#[allow(missing_docs)]
 pub mod string;
+#[allow(missing_docs)]
 pub mod torsion;
+#[allow(missing_docs)]
 pub mod tracks;
 pub mod units;

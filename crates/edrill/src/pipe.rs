@@ -50,7 +50,9 @@ const PSI: f64 = 6_894.757_293_168;
 /// A PE grade.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum PeGrade {
+    /// PE4710 high-density polyethylene (safe pull stress from the module doc's table).
     Pe4710,
+    /// PE100, taken as PE4710 (same safe pull stress table).
     Pe100,
 }
 
@@ -68,6 +70,7 @@ pub const PE_APPARENT_MODULUS: f64 = 57_500.0 * PSI;
 /// A polyethylene product pipe.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PePipe {
+    /// Material grade; sets the safe pull tensile stress `S(duration)`.
     pub grade: PeGrade,
     /// Outer diameter, m.
     pub outer_diameter: f64,
@@ -94,6 +97,7 @@ pub struct SteelPipe {
     pub wall: f64,
     /// Young's modulus, Pa.
     pub youngs_modulus: f64,
+    /// Poisson's ratio ν (0.3 for steel), used in the unity check `A² + B² + 2ν|A|B`.
     pub poisson: f64,
 }
 
@@ -101,7 +105,9 @@ pub struct SteelPipe {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(tag = "material", rename_all = "lowercase")]
 pub enum PipeSpec {
+    /// A polyethylene pipe, checked by the PPI method.
     Pe(PePipe),
+    /// A steel pipe, checked by the PRCI guidelines.
     Steel(SteelPipe),
 }
 
@@ -121,38 +127,58 @@ pub struct PipeLoad {
 /// PE stresses and allowables.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PeStresses {
+    /// Tensile stress `σ_t = T/A`, Pa.
     pub tensile_stress_pa: f64,
+    /// Safe pull tensile stress `S` for the pull's duration, Pa.
     pub safe_pull_stress_pa: f64,
+    /// Safe pull force `SPF = S·A`, N (the highest breakaway link setting).
     pub safe_pull_force_n: f64,
+    /// Bending strain `ε_b = D/(2R)`, dimensionless.
     pub bending_strain: f64,
+    /// Allowable bending strain of the tightest recommended bend `R_min = 40·D` (1/80), dimensionless.
     pub allowable_bending_strain: f64,
+    /// Net external pressure on the pipe (external minus internal), Pa.
     pub external_pressure_pa: f64,
     /// Allowable external pressure with ovality and safety factor, Pa.
     pub allowable_collapse_pa: f64,
     /// The same reduced for the axial tension (f_R), Pa.
     pub combined_allowable_pa: f64,
+    /// `σ_t ≤ S`.
     pub tensile_pass: bool,
+    /// `ε_b ≤ 1/80`.
     pub bending_pass: bool,
+    /// Net external pressure ≤ the allowable collapse pressure `P_a`.
     pub collapse_pass: bool,
+    /// Net external pressure ≤ the collapse pressure reduced for tension (`f_R·P_a`).
     pub combined_pass: bool,
+    /// All four PE checks pass.
     pub pass: bool,
 }
 
 /// Steel stresses and allowables (PRCI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SteelStresses {
+    /// Tensile stress `f_t = T/A`, Pa.
     pub tensile_stress_pa: f64,
+    /// Allowable tensile stress `0.9·SMYS`, Pa.
     pub allowable_tensile_pa: f64,
+    /// Bending stress `f_b = E·D/(2R)`, Pa.
     pub bending_stress_pa: f64,
+    /// Allowable bending stress `F_b` (0.75·SMYS or the D/t-dependent forms of the module doc), Pa.
     pub allowable_bending_pa: f64,
+    /// Hoop stress `f_h = p·D/(2t)` of the net external pressure, Pa (compressive).
     pub hoop_stress_pa: f64,
+    /// Allowable hoop stress `F_hc/1.5`, Pa.
     pub allowable_hoop_pa: f64,
     /// `f_t/(0.9 SMYS) + f_b/F_b`.
     pub tension_bending_unity: f64,
     /// `A² + B² + 2ν|A|B`.
     pub combined_unity: f64,
+    /// Von Mises stress of the axial (tension + bending) and hoop (compressive) stresses, Pa.
     pub von_mises_pa: f64,
+    /// Allowable von Mises stress `0.9·SMYS`, Pa.
     pub allowable_von_mises_pa: f64,
+    /// Every steel check passes (tension, bending, hoop, both unity checks, von Mises).
     pub pass: bool,
 }
 
@@ -160,11 +186,14 @@ pub struct SteelStresses {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(tag = "material", rename_all = "lowercase")]
 pub enum Stresses {
+    /// Stresses of a PE pipe.
     Pe(PeStresses),
+    /// Stresses of a steel pipe.
     Steel(SteelStresses),
 }
 
 impl Stresses {
+    /// Every check of this pipe passes.
     pub fn pass(&self) -> bool {
         match self {
             Stresses::Pe(s) => s.pass,
@@ -176,19 +205,33 @@ impl Stresses {
 /// Why a pipe input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PipeError {
+    /// An input is zero, negative, NaN or infinite (also used for a non-finite pull or pressure).
     #[error("{what} must be positive and finite, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
-    #[error("{what} must lie in {range}, got {value}")]
-    OutOfRange {
+    NotPositive {
+        /// Name and unit of the offending input.
         what: &'static str,
-        range: &'static str,
+        /// The value given.
         value: f64,
     },
+    /// An input lies outside its allowed range.
+    #[error("{what} must lie in {range}, got {value}")]
+    OutOfRange {
+        /// Name and unit of the offending input.
+        what: &'static str,
+        /// The allowed range, as text.
+        range: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The pull lasts longer than the 24 h of the safe pull stress table.
     #[error(
         "the pull's duration {hours:.2} h is beyond the 24 h of the safe pull stress table; \
          give the safe pull stress of a longer pull"
     )]
-    DurationBeyondTable { hours: f64 },
+    DurationBeyondTable {
+        /// Duration of the pull, h.
+        hours: f64,
+    },
 }
 
 fn positive(what: &'static str, value: f64) -> Result<(), PipeError> {
@@ -282,6 +325,7 @@ impl PipeSpec {
         }
     }
 
+    /// Outer diameter `D`, m.
     pub fn outer_diameter(&self) -> f64 {
         match self {
             PipeSpec::Pe(p) => p.outer_diameter,
@@ -289,6 +333,7 @@ impl PipeSpec {
         }
     }
 
+    /// Inner diameter, m (`D·(1 − 2/DR)` for PE, `D − 2t` for steel).
     pub fn inner_diameter(&self) -> f64 {
         match self {
             PipeSpec::Pe(p) => p.outer_diameter * (1.0 - 2.0 / p.dr),
@@ -408,7 +453,9 @@ impl PipeSpec {
 /// The pipe check along an F1962 pull.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PullbackCheckInput {
+    /// The F1962 pullback (bore geometry, pipe, fluid, friction) whose pull loads the pipe.
     pub pullback: PullbackInput,
+    /// The product pipe checked.
     pub pipe: PipeSpec,
     /// Tightest bend of the bore the pipe follows, m.
     pub bend_radius: f64,
@@ -421,35 +468,47 @@ pub struct PullbackCheckInput {
 /// One of F1962's points A–D.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PointCheck {
+    /// F1962 point name: "A", "B", "C" or "D".
     pub name: &'static str,
     /// Pipe in the hole, m.
     pub pulled_in_m: f64,
     /// F1962 tension without the hydrokinetic drag, N.
     pub tension_n: f64,
+    /// Hydrokinetic (fluidic) drag on the pipe, N.
     pub hydrokinetic_n: f64,
     /// `tension_n + hydrokinetic_n`, N.
     pub pull_n: f64,
     /// Deepest point of the pipe in the hole, m.
     pub depth_m: f64,
+    /// The pipe's stresses under `pull_n` at this point.
     pub stresses: Stresses,
+    /// Every check of `stresses` passes.
     pub pass: bool,
 }
 
 /// One point along the pull.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PullRow {
+    /// Pipe length pulled into the hole, m.
     pub pulled_in_m: f64,
+    /// F1962 tension without the hydrokinetic drag, N.
     pub tension_n: f64,
+    /// Hydrokinetic drag, N.
     pub hydrokinetic_n: f64,
+    /// Total pull `tension_n + hydrokinetic_n`, N.
     pub pull_n: f64,
 }
 
 /// The pipe's check along the pull.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PullbackCheck {
+    /// Largest pull on the pipe along the pullback, N.
     pub peak_pull_n: f64,
+    /// Pipe length pulled in where the peak pull occurs, m.
     pub peak_at_m: f64,
+    /// The checks at F1962's points A–D.
     pub points: Vec<PointCheck>,
+    /// The pull along the bore at the requested number of evenly spaced samples.
     pub profile: Vec<PullRow>,
     /// PE: the safe pull force, the highest breakaway link setting that protects the pipe, N.
     pub breakaway_link_n: Option<f64>,
@@ -547,12 +606,16 @@ pub fn check_pullback(input: &PullbackCheckInput) -> Result<PullbackCheck, Pullb
 /// Why a pullback check was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PullbackCheckError {
+    /// The pipe's own data is invalid.
     #[error(transparent)]
     Pipe(#[from] PipeError),
+    /// The F1962 pullback input is invalid.
     #[error(transparent)]
     Pullback(#[from] PullbackError),
+    /// The bore path could not be cut into stations (the path's error message).
     #[error("the bore path: {0}")]
     Path(String),
+    /// Fewer than 2 profile samples were asked for (the number asked).
     #[error("the profile needs at least 2 samples, got {0}")]
     TooFewSamples(usize),
 }
@@ -561,6 +624,7 @@ pub enum PullbackCheckError {
 /// at the reamer, by soft-string torque & drag.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RigPullInput<'a> {
+    /// The bore path the drill string follows from the rig to the reamer.
     pub path: &'a BorePath,
     /// Longest torque & drag element, m.
     pub step: f64,
@@ -578,7 +642,9 @@ pub struct RigPullInput<'a> {
 pub struct RigPull {
     /// Largest axial force at the rig, N, and the pipe length pulled in there, m.
     pub peak_rig_pull_n: f64,
+    /// Pipe length pulled in where the peak rig pull occurs, m.
     pub peak_at_m: f64,
+    /// The mast's pull capacity it is compared with, N.
     pub mast_capacity_n: f64,
     /// The mast pulls this pipe with the reamer.
     pub pass: bool,

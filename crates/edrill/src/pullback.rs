@@ -81,7 +81,10 @@ pub enum PipeFill {
     /// Empty (the usual case: a buoyant plastic pipe).
     Empty,
     /// Filled with a fluid of this density, kg/m³ (water ballast against buoyancy).
-    Filled { density: f64 },
+    Filled {
+        /// Density of the contents, kg/m³.
+        density: f64,
+    },
 }
 
 /// The product pipe (SI).
@@ -93,6 +96,7 @@ pub struct ProductPipe {
     pub inner_diameter: f64,
     /// Weight of the empty pipe in air per length `w_a`, N/m.
     pub weight_in_air: f64,
+    /// What the pipe carries during the pull (its contents add to `w_b`).
     pub fill: PipeFill,
 }
 
@@ -143,7 +147,9 @@ impl PullbackGeometry {
 /// Everything F1962 needs (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PullbackInput {
+    /// The idealised F1962 bore: angles, depth and segment lengths.
     pub geometry: PullbackGeometry,
+    /// The product pipe pulled in.
     pub pipe: ProductPipe,
     /// Density of the drilling fluid in the hole, kg/m³.
     pub fluid_density: f64,
@@ -160,33 +166,82 @@ pub struct PullbackInput {
 /// Why a pullback input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PullbackError {
+    /// A length of the geometry is negative.
     #[error("{what} must be zero or positive, got {value} m")]
-    NegativeLength { what: &'static str, value: f64 },
+    NegativeLength {
+        /// Name of the length.
+        what: &'static str,
+        /// The value given, m.
+        value: f64,
+    },
+    /// An input that must be positive is zero, NaN or infinite.
     #[error("{what} must be positive, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An input is negative, NaN or infinite.
     #[error("{what} must be zero or positive and finite, got {value}")]
-    Negative { what: &'static str, value: f64 },
+    Negative {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A bore angle does not lie strictly between 0° and 90°.
     #[error("{what} {degrees}° must lie strictly between 0° and 90°")]
-    AngleOutOfRange { what: &'static str, degrees: f64 },
+    AngleOutOfRange {
+        /// Which angle.
+        what: &'static str,
+        /// The angle given, degrees.
+        degrees: f64,
+    },
+    /// The pipe is not smaller than the reamed hole.
     #[error("pipe outer diameter {pipe} m must be smaller than the hole diameter {hole} m")]
-    PipeNotSmallerThanHole { pipe: f64, hole: f64 },
+    PipeNotSmallerThanHole {
+        /// Pipe outer diameter, m.
+        pipe: f64,
+        /// Hole diameter, m.
+        hole: f64,
+    },
+    /// The pipe's inner diameter is negative or not smaller than its outer diameter.
     #[error(
         "pipe inner diameter {inner} m must be zero or positive and smaller than the outer {outer} m"
     )]
-    BadInnerDiameter { inner: f64, outer: f64 },
+    BadInnerDiameter {
+        /// Inner diameter given, m.
+        inner: f64,
+        /// Outer diameter, m.
+        outer: f64,
+    },
+    /// The descent or ascent cannot reach the depth H at its angle (`H > L·sin α`).
     #[error(
         "the {side} of {length} m at up to {degrees}° descends at most {reach} m, less than the \
          depth {depth} m"
     )]
     DepthUnreachable {
+        /// Which segment: "pipe-side descent L2" or "rig-side ascent L4".
         side: &'static str,
+        /// Its length, m.
         length: f64,
+        /// Its angle, degrees.
         degrees: f64,
+        /// The most it descends, `L·sin α`, m.
         reach: f64,
+        /// The depth H asked for, m.
         depth: f64,
     },
+    /// A pulled-in length outside `[0, L₂+L₃+L₄]` was asked for.
     #[error("pulled-in length {pulled_in} m is outside the bore [0, {bore_length}] m")]
-    OutsideBore { pulled_in: f64, bore_length: f64 },
+    OutsideBore {
+        /// Pulled-in length asked for, m.
+        pulled_in: f64,
+        /// Length of the bore `L₂+L₃+L₄`, m.
+        bore_length: f64,
+    },
+    /// An [`HddDesign`](crate::bore::HddDesign) could not be turned into an F1962 geometry (the design's message).
     #[error("the bore design cannot be used: {0}")]
     Design(String),
 }
@@ -200,8 +255,11 @@ pub struct PullbackLoads {
     pub net_buoyancy: f64,
     /// F1962 pull with the leading end at A, B, C, D (without the hydrokinetic drag), N.
     pub t_a: f64,
+    /// F1962 pull with the leading end at B (bottom of the descent), without the hydrokinetic drag, N.
     pub t_b: f64,
+    /// F1962 pull with the leading end at C (end of the level run), without the hydrokinetic drag, N.
     pub t_c: f64,
+    /// F1962 pull with the leading end at D (the rig side), without the hydrokinetic drag, N.
     pub t_d: f64,
     /// Hydrokinetic drag `ΔT`, N.
     pub hydrokinetic: f64,
@@ -327,6 +385,7 @@ impl Pullback {
         self.loads
     }
 
+    /// The validated input.
     pub fn input(&self) -> &PullbackInput {
         &self.input
     }

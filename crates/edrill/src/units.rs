@@ -14,13 +14,18 @@ use std::fmt;
 /// Exponents of length, mass, time and plane angle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dimension {
+    /// Exponent of length (m).
     pub length: i8,
+    /// Exponent of mass (kg).
     pub mass: i8,
+    /// Exponent of time (s).
     pub time: i8,
+    /// Exponent of plane angle (rad).
     pub angle: i8,
 }
 
 impl Dimension {
+    /// The dimension with these exponents of length, mass, time and angle.
     pub const fn new(length: i8, mass: i8, time: i8, angle: i8) -> Self {
         Self {
             length,
@@ -29,25 +34,41 @@ impl Dimension {
             angle,
         }
     }
+    /// Dimensionless (ratios, fractions, `%`).
     pub const NONE: Self = Self::new(0, 0, 0, 0);
+    /// Length, m.
     pub const LENGTH: Self = Self::new(1, 0, 0, 0);
+    /// Mass, kg.
     pub const MASS: Self = Self::new(0, 1, 0, 0);
+    /// Time, s.
     pub const TIME: Self = Self::new(0, 0, 1, 0);
+    /// Plane angle, rad.
     pub const ANGLE: Self = Self::new(0, 0, 0, 1);
+    /// Area, m².
     pub const AREA: Self = Self::new(2, 0, 0, 0);
+    /// Speed, m/s.
     pub const SPEED: Self = Self::new(1, 0, -1, 0);
+    /// Angular speed, rad/s (`rpm` is one).
     pub const ANGULAR_SPEED: Self = Self::new(0, 0, -1, 1);
+    /// Force, N.
     pub const FORCE: Self = Self::new(1, 1, -2, 0);
+    /// Force per length, N/m (weight per metre of a string or pipe).
     pub const FORCE_PER_LENGTH: Self = Self::new(0, 1, -2, 0);
     /// Torque, N·m (same dimension as energy).
     pub const TORQUE: Self = Self::new(2, 1, -2, 0);
+    /// Energy, J (same dimension as torque).
     pub const ENERGY: Self = Self::new(2, 1, -2, 0);
+    /// Power, W.
     pub const POWER: Self = Self::new(2, 1, -3, 0);
     /// Pressure, stress and specific energy (J/m³ = Pa).
     pub const PRESSURE: Self = Self::new(-1, 1, -2, 0);
+    /// Density, kg/m³.
     pub const DENSITY: Self = Self::new(-3, 1, 0, 0);
+    /// Volumetric flow rate, m³/s.
     pub const FLOW_RATE: Self = Self::new(3, 0, -1, 0);
+    /// Dynamic viscosity, Pa·s.
     pub const VISCOSITY: Self = Self::new(-1, 1, -1, 0);
+    /// Mass moment of inertia, kg·m².
     pub const INERTIA: Self = Self::new(2, 1, 0, 0);
     /// Pressure per length, Pa/m (hydraulic gradient, Bekker k_φ for n = 1 ...).
     pub const PRESSURE_PER_LENGTH: Self = Self::new(-2, 1, -2, 0);
@@ -206,26 +227,42 @@ const UNITS: &[(&str, f64, Dimension)] = &[
 /// A value in SI with its dimension.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Quantity {
+    /// The value in SI units.
     pub value: f64,
+    /// Its dimension.
     pub dimension: Dimension,
 }
 
 /// Why a quantity string was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum UnitError {
+    /// The text has no leading number (the text).
     #[error("no number in {0:?}")]
     NoNumber(String),
+    /// The number is NaN or infinite (the text).
     #[error("{0:?} is not a finite number")]
     NotFinite(String),
+    /// A unit symbol is not in the table.
     #[error("unknown unit {symbol:?} in {text:?}")]
-    UnknownUnit { symbol: String, text: String },
+    UnknownUnit {
+        /// The unknown symbol.
+        symbol: String,
+        /// The whole text parsed.
+        text: String,
+    },
+    /// The unit expression has more than one `/` (the text).
     #[error("more than one '/' in {0:?}")]
     TwoSlashes(String),
+    /// The quantity parses but has another dimension than the field expects.
     #[error("{text:?} is {found}, expected {expected} (e.g. {example:?})")]
     WrongDimension {
+        /// The text parsed.
         text: String,
+        /// Its dimension, as text.
         found: String,
+        /// The dimension expected, as text.
         expected: String,
+        /// An example of a valid quantity for the field.
         example: String,
     },
 }

@@ -43,11 +43,18 @@ use std::f64::consts::PI;
 pub enum Rheology {
     /// Plastic viscosity μ_p, Pa·s; yield point τ_y, Pa.
     Bingham {
+        /// Plastic viscosity μ_p, Pa·s.
         plastic_viscosity: f64,
+        /// Yield point τ_y, Pa.
         yield_point: f64,
     },
     /// Consistency K, Pa·sⁿ; flow behaviour index n.
-    PowerLaw { consistency: f64, flow_index: f64 },
+    PowerLaw {
+        /// Consistency index K, Pa·sⁿ.
+        consistency: f64,
+        /// Flow behaviour index n (1 Newtonian, < 1 shear-thinning).
+        flow_index: f64,
+    },
 }
 
 /// A drilling fluid.
@@ -55,6 +62,7 @@ pub enum Rheology {
 pub struct Fluid {
     /// kg/m³
     pub density: f64,
+    /// Rheology: Bingham plastic (μ_p, τ_y) or power law (K, n).
     pub rheology: Rheology,
 }
 
@@ -62,10 +70,15 @@ pub struct Fluid {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Conduit {
     /// Inside the rods: bore diameter, m.
-    Pipe { diameter: f64 },
+    Pipe {
+        /// Bore diameter of the rods, m.
+        diameter: f64,
+    },
     /// Between a hole and the rods in it, m.
     Annulus {
+        /// Hole diameter `D_hole`, m.
         hole_diameter: f64,
+        /// Outer diameter of the rods `D_rods`, m.
         pipe_diameter: f64,
     },
 }
@@ -74,8 +87,11 @@ pub enum Conduit {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Regime {
+    /// `Re ≤ 3470 − 1370n`: laminar closed-form loss.
     Laminar,
+    /// Between the laminar and turbulent bounds: Fanning factor interpolated linearly in Re.
     Transitional,
+    /// `Re ≥ 4270 − 1370n`: Dodge & Metzner turbulent factor.
     Turbulent,
 }
 
@@ -90,20 +106,45 @@ pub struct FrictionLoss {
     pub reynolds: f64,
     /// Fanning friction factor (0 at no flow).
     pub fanning_friction: f64,
+    /// Flow regime from the generalised Reynolds number (API RP 13D bounds).
     pub regime: Regime,
 }
 
 /// Why a hydraulic input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HydraulicsError {
+    /// An input is zero, negative, NaN or infinite (also an efficiency outside (0, 1]).
     #[error("{what} must be positive and finite, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An input is negative or NaN.
     #[error("{what} must not be negative, got {value}")]
-    Negative { what: &'static str, value: f64 },
+    Negative {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The hole is not wider than the rods: no annulus.
     #[error("hole diameter {hole} m must be larger than the rods' outer diameter {pipe} m")]
-    NoAnnulus { hole: f64, pipe: f64 },
+    NoAnnulus {
+        /// Hole diameter, m.
+        hole: f64,
+        /// Rods' outer diameter, m.
+        pipe: f64,
+    },
+    /// The rods' bore is not smaller than their outer diameter.
     #[error("rods' inner diameter {inner} m must be smaller than their outer diameter {outer} m")]
-    BadRods { inner: f64, outer: f64 },
+    BadRods {
+        /// Rods' inner diameter, m.
+        inner: f64,
+        /// Rods' outer diameter, m.
+        outer: f64,
+    },
 }
 
 fn positive(what: &'static str, value: f64) -> Result<(), HydraulicsError> {
@@ -166,6 +207,7 @@ impl Fluid {
 }
 
 impl Conduit {
+    /// Checks the diameters (positive; the hole wider than the rods).
     pub fn validate(&self) -> Result<(), HydraulicsError> {
         match *self {
             Conduit::Pipe { diameter } => positive("pipe diameter", diameter),
@@ -357,11 +399,18 @@ pub struct Circuit {
 pub enum PressureModel {
     /// The paper's law: `Δp = base + loss_per_metre·L` (Pa and Pa/m), independent of the flow.
     Linear {
+        /// Pump pressure with no rods in the hole, Pa.
         base_pressure: f64,
+        /// Added pressure per metre of rods in the hole, Pa/m.
         loss_per_metre: f64,
     },
     /// Rods, nozzles and annulus with a given fluid.
-    Circuit { fluid: Fluid, circuit: Circuit },
+    Circuit {
+        /// The drilling fluid.
+        fluid: Fluid,
+        /// Geometry of rods, nozzles, annulus and surface lines.
+        circuit: Circuit,
+    },
 }
 
 /// Pump pressure and its parts, Pa (gauge).
@@ -373,11 +422,15 @@ pub struct CirculationPressure {
     pub fixed: f64,
     /// Loss along the string: `loss_per_metre·L` (linear law) or inside the rods (circuit).
     pub rods: f64,
+    /// Loss through the tool's nozzles (circuit model; 0 for the linear law).
     pub nozzles: f64,
+    /// Friction loss up the annulus (circuit model; 0 for the linear law).
     pub annulus: f64,
     /// Annular pressure at the tool, `ρ g z + annulus loss` (circuit model only).
     pub annular_at_tool: Option<f64>,
+    /// Flow regime inside the rods (circuit model only).
     pub rods_regime: Option<Regime>,
+    /// Flow regime in the annulus (circuit model only).
     pub annulus_regime: Option<Regime>,
 }
 
@@ -512,12 +565,16 @@ pub struct Pump {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PumpLimit {
+    /// Flow above `max_flow`.
     Flow,
+    /// Pressure above `max_pressure`.
     Pressure,
+    /// Shaft power `Q·Δp/η_pump` above `max_power`.
     Power,
 }
 
 impl Pump {
+    /// A pump with its limits (m³/s, Pa, W) and efficiency η_pump in (0, 1]; refuses non-positive limits.
     pub fn new(
         max_flow: f64,
         max_pressure: f64,

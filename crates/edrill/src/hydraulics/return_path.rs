@@ -51,8 +51,9 @@ pub struct Split {
     pub to_exit: f64,
     /// Pressure at the tool, Pa (gauge).
     pub tool_pressure: f64,
-    /// Friction gradient toward the rig and toward the far pit, Pa/m.
+    /// Friction gradient toward the rig, Pa/m.
     pub gradient_to_rig: f64,
+    /// Friction gradient toward the far pit, Pa/m.
     pub gradient_to_exit: f64,
 }
 
