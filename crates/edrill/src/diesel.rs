@@ -45,12 +45,31 @@ use serde::Serialize;
 /// Why an input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DieselError {
+    /// An input that must be positive is zero, negative, NaN or infinite.
     #[error("{what} must be positive and finite, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An efficiency does not lie in (0, 1].
     #[error("{what} must lie in (0, 1], got {value}")]
-    NotFraction { what: &'static str, value: f64 },
+    NotFraction {
+        /// Name of the efficiency.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An input is negative, NaN or infinite.
     #[error("{what} must be zero or positive and finite, got {value}")]
-    Negative { what: &'static str, value: f64 },
+    Negative {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The fuel map is invalid (fewer than two points, powers not increasing, a bad flow): what is wrong.
     #[error("fuel map: {0}")]
     FuelMap(String),
 }
@@ -76,6 +95,7 @@ pub enum FuelModel {
 pub struct Engine {
     /// Rated brake power, W.
     pub rated_power: f64,
+    /// How fuel turns into brake power: a Willans line or a fuel map.
     pub fuel: FuelModel,
 }
 
@@ -96,6 +116,7 @@ impl Engine {
         }
     }
 
+    /// Checks the rating and the fuel model (positive rating and Willans efficiency, a valid map).
     pub fn validate(&self) -> Result<(), DieselError> {
         positive("rated power (W)", self.rated_power)?;
         match &self.fuel {
@@ -157,8 +178,11 @@ impl Engine {
 /// The hydraulic transmission's efficiencies, each in (0, 1].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Hydraulics {
+    /// Hydraulic pump efficiency η_pump (volumetric × mechanical).
     pub pump: f64,
+    /// Valves and lines efficiency η_lines.
     pub lines: f64,
+    /// Hydraulic motor or cylinder efficiency η_motor.
     pub motor: f64,
     /// Engine alternator for the auxiliaries.
     pub alternator: f64,
@@ -234,8 +258,11 @@ impl Default for Grid {
 /// The diesel rig and the fuel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DieselRig {
+    /// The diesel engine (rating and fuel model).
     pub engine: Engine,
+    /// Efficiencies of the hydraulic transmission from engine shaft to consumer.
     pub hydraulics: Hydraulics,
+    /// The fuel's heating value, density, CO₂ factor and price.
     pub fuel: Fuel,
 }
 
@@ -278,6 +305,7 @@ fn fraction(what: &'static str, value: f64) -> Result<(), DieselError> {
 }
 
 impl DieselRig {
+    /// Checks the engine and that every efficiency lies in (0, 1].
     pub fn validate(&self) -> Result<(), DieselError> {
         self.engine.validate()?;
         let h = &self.hydraulics;
@@ -306,7 +334,9 @@ impl DieselRig {
 /// Fuel of one phase.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PhaseFuel {
+    /// Index of the phase in the job's plan.
     pub phase: usize,
+    /// What the phase is (pilot, reaming, pullback, ...).
     pub kind: PhaseKind,
     /// s
     pub duration: f64,
@@ -321,15 +351,21 @@ pub struct PhaseFuel {
 /// The diesel rig over the job.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DieselRun {
+    /// Fuel of each phase, in the job's order.
     pub phases: Vec<PhaseFuel>,
+    /// Engine brake energy over the job, J (power above the rating counted at the rating).
     pub brake_energy: f64,
+    /// Fuel burnt, kg.
     pub fuel_mass: f64,
+    /// Fuel burnt, L.
     pub litres: f64,
     /// kg
     pub co2: f64,
+    /// Fuel cost, in the currency of `price_per_litre`.
     pub cost: f64,
     /// Mean and peak brake power, W.
     pub mean_brake_power: f64,
+    /// Peak brake power, W (after the cap at the rating; `overload_time` counts the time above it).
     pub peak_brake_power: f64,
     /// Time the brake power asked was above the rating, s.
     pub overload_time: f64,
@@ -403,6 +439,7 @@ pub struct ElectricRun {
     pub grid_energy: f64,
     /// kg
     pub co2: f64,
+    /// Grid energy cost, in the currency of `price_per_joule`.
     pub cost: f64,
 }
 

@@ -8,13 +8,10 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 #![warn(missing_docs)]
 
-#[allow(missing_docs)]
 pub mod battery;
-#[allow(missing_docs)]
 pub mod bore;
 #[allow(missing_docs)]
 pub mod cutting;
-#[allow(missing_docs)]
 pub mod diesel;
 pub mod envelope;
 pub mod fracout;
@@ -26,7 +23,6 @@ pub mod mission;
 mod ode;
 pub mod pipe;
 pub mod pullback;
-#[allow(missing_docs)]
 pub mod rig;
 #[allow(missing_docs)]
 pub mod rods;

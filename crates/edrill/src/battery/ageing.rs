@@ -46,8 +46,11 @@ pub fn anode_potential(soc: f64) -> f64 {
 /// A chunk of history: samples of time (s), SOC (0-1) and cell temperature (K).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HistorySample {
+    /// Time, s.
     pub time: f64,
+    /// State of charge, fraction 0-1.
     pub soc: f64,
+    /// Cell temperature, K.
     pub temperature: f64,
 }
 
@@ -56,10 +59,13 @@ pub struct HistorySample {
 pub struct Stressors {
     /// days
     pub delta_days: f64,
+    /// Equivalent full cycles ΔEFC over the chunk (`Σ|ΔSOC|/2·q`).
     pub delta_efc: f64,
+    /// Depth of discharge over the chunk, `max − min SOC`.
     pub depth_of_discharge: f64,
     /// Mean |C-rate|, 1/h.
     pub c_rate: f64,
+    /// Mean of the chunk's SOC samples (unweighted, as BLAST-Lite), fraction.
     pub mean_soc: f64,
     /// Time-averaged rates, per model (see [`AgeingModel::rates`]).
     rates: [f64; 3],
@@ -262,9 +268,11 @@ fn sigmoid_state(y0: f64, dx: f64, y_inf: f64, k: f64, p: f64) -> f64 {
 /// The ageing state of a cell.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Ageing {
+    /// The BLAST-Lite model the cell follows.
     pub model: AgeingModel,
     /// Days and equivalent full cycles so far.
     pub days: f64,
+    /// Equivalent full cycles so far.
     pub efc: f64,
     q_loss_t: f64,
     q_loss_efc: f64,
@@ -334,6 +342,7 @@ pub struct Season {
     /// State of health (relative capacity) and resistance growth after each working day (and
     /// the rest that follows it).
     pub state_of_health: Vec<f64>,
+    /// Resistance growth factor (≥ 1) after each working day and the rest that follows it.
     pub resistance_growth: Vec<f64>,
     /// Equivalent full cycles of one cell over the season.
     pub equivalent_full_cycles: f64,

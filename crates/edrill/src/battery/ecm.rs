@@ -198,7 +198,9 @@ pub struct RcPair {
 /// One cell (SI).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Cell {
+    /// Cell chemistry (LFP or NMC); sets the default OCV table and voltage window.
     pub chemistry: Chemistry,
+    /// Open-circuit voltage against state of charge, piecewise linear, V.
     pub ocv: OcvTable,
     /// Nominal capacity, C (A·s; [`AH`] per ampere-hour).
     pub capacity: f64,
@@ -208,9 +210,11 @@ pub struct Cell {
     pub rc_pairs: Vec<RcPair>,
     /// Terminal-voltage limits, V.
     pub min_voltage: f64,
+    /// Highest terminal voltage (the limit on charge), V.
     pub max_voltage: f64,
     /// Continuous current limits, C-rate (multiples of the capacity per hour).
     pub max_discharge_c_rate: f64,
+    /// Continuous charge current limit, C-rate.
     pub max_charge_c_rate: f64,
 }
 
@@ -241,6 +245,7 @@ impl Cell {
         Ok(cell)
     }
 
+    /// Checks the cell: positive capacity, resistances, voltages and C-rates, at most two RC pairs, `max_voltage > min_voltage`.
     pub fn validate(&self) -> Result<(), BatteryError> {
         let positive = |what: &'static str, value: f64| {
             if value > 0.0 && value.is_finite() {
@@ -317,6 +322,7 @@ impl Thermal {
         }
     }
 
+    /// Checks the thermal inputs: positive heat capacity and temperatures, cooling ≥ 0, the maximum temperature above the derating one and above the initial one.
     pub fn validate(&self) -> Result<(), BatteryError> {
         for (what, value) in [
             ("cell heat capacity (J/K)", self.heat_capacity),
@@ -365,10 +371,13 @@ pub enum LimitPolicy {
 /// The pack (SI).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct EcmPack {
+    /// The cell every position of the pack holds (all alike).
     pub cell: Cell,
     /// Cells in series, in parallel.
     pub series: usize,
+    /// Cells in parallel `p`.
     pub parallel: usize,
+    /// Lumped thermal model of one cell.
     pub thermal: Thermal,
     /// Usable depth of discharge (0, 1]: the pack is empty at SOC `1 − DoD`.
     pub depth_of_discharge: f64,
@@ -376,6 +385,7 @@ pub struct EcmPack {
     pub state_of_health: f64,
     /// Resistance growth factor ≥ 1 on every resistance (ageing).
     pub resistance_growth: f64,
+    /// What the pack does at a limit: end the job or derate.
     pub policy: LimitPolicy,
     /// Longest sub-step, s: the current is constant within one.
     pub max_substep: f64,
@@ -405,6 +415,7 @@ impl EcmPack {
         Ok(pack)
     }
 
+    /// Checks the cell, the thermal model and the pack's own inputs.
     pub fn validate(&self) -> Result<(), BatteryError> {
         self.cell.validate()?;
         self.thermal.validate()?;
@@ -460,13 +471,29 @@ impl EcmPack {
 #[serde(tag = "limit", rename_all = "kebab-case")]
 pub enum PackLimit {
     /// The usable energy ran out (SOC at the floor).
-    Empty { soc: f64 },
+    Empty {
+        /// State of charge reached (the floor `1 − DoD`).
+        soc: f64,
+    },
     /// The cell current needed exceeds the allowed current (A; derated by temperature).
-    Current { needed: f64, allowed: f64 },
+    Current {
+        /// Cell current the power needs, A.
+        needed: f64,
+        /// Cell current allowed, A.
+        allowed: f64,
+    },
     /// The cell voltage would fall below its minimum (V).
-    Voltage { min_voltage: f64 },
+    Voltage {
+        /// The cell's minimum terminal voltage, V.
+        min_voltage: f64,
+    },
     /// The cell reached its maximum temperature (K).
-    Temperature { temperature: f64, max: f64 },
+    Temperature {
+        /// Cell temperature reached, K.
+        temperature: f64,
+        /// The cell's maximum temperature, K.
+        max: f64,
+    },
 }
 
 impl std::fmt::Display for PackLimit {
@@ -499,6 +526,7 @@ pub struct LimitEvent {
     pub time: f64,
     /// Pack power asked, W.
     pub demanded_power: f64,
+    /// The limit met.
     pub limit: PackLimit,
 }
 
@@ -507,16 +535,21 @@ pub struct LimitEvent {
 pub struct EcmRun {
     /// s
     pub time: f64,
+    /// State of charge at the end (fraction of the present capacity).
     pub soc: f64,
+    /// Lowest state of charge of the run.
     pub min_soc: f64,
     /// Lowest and highest cell terminal voltage, V.
     pub min_cell_voltage: f64,
+    /// Highest cell terminal voltage, V.
     pub max_cell_voltage: f64,
     /// Largest discharge and charge cell current, A (magnitudes).
     pub max_discharge_current: f64,
+    /// Largest charge cell current, A (magnitude).
     pub max_charge_current: f64,
     /// Highest cell temperature, K.
     pub max_temperature: f64,
+    /// Cell temperature at the end, K.
     pub temperature: f64,
     /// Energy out of the chemistry `∫OCV·I`, J (negative when charged on balance).
     pub chemical_energy: f64,
@@ -524,6 +557,7 @@ pub struct EcmRun {
     pub terminal_energy: f64,
     /// Heat in `R₀` and in the RC resistors, J.
     pub series_loss: f64,
+    /// Heat in the RC resistors, J.
     pub rc_loss: f64,
     /// Energy held in the RC capacitors now minus at the start, J.
     pub capacitor_energy_change: f64,

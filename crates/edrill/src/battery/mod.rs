@@ -105,39 +105,88 @@ pub const FLOATING_CHARGES: [f64; 3] = [0.0, 3.5e3, 10e3];
 /// Why a battery input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BatteryError {
+    /// A fraction (DoD, SOH, an efficiency) does not lie in (0, 1].
     #[error("{what} must lie in (0, 1], got {value}")]
-    FractionOutOfRange { what: &'static str, value: f64 },
+    FractionOutOfRange {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An input that must be positive is zero, negative, NaN or infinite.
     #[error("{what} must be positive, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An input is negative, NaN or infinite.
     #[error("{what} must be zero or positive and finite, got {value}")]
-    Negative { what: &'static str, value: f64 },
+    Negative {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An input is NaN or infinite.
     #[error("{what} must be a finite number, got {value}")]
-    NotFinite { what: &'static str, value: f64 },
+    NotFinite {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The initial state of charge lies outside the pack's usable window `[1 − DoD, 1]`.
     #[error(
         "initial state of charge {soc} is outside [{floor}, 1] (the usable window of a pack with \
          depth of discharge {dod})"
     )]
-    InitialSocOutOfRange { soc: f64, floor: f64, dod: f64 },
+    InitialSocOutOfRange {
+        /// Initial SOC given.
+        soc: f64,
+        /// Lowest usable SOC `1 − DoD`.
+        floor: f64,
+        /// The pack's depth of discharge.
+        dod: f64,
+    },
+    /// A power series has fewer than two samples (the number given).
     #[error("a power series needs at least two samples, got {0}")]
     TooFewSamples(usize),
+    /// A power series' sample times do not increase.
     #[error("sample {index}: time {time} s does not come after the previous sample's {previous} s")]
     TimeNotIncreasing {
+        /// Index of the sample, from 0.
         index: usize,
+        /// Its time, s.
         time: f64,
+        /// The previous sample's time, s.
         previous: f64,
     },
+    /// A sample's time or power is NaN or infinite.
     #[error("sample {index}: {what} {value} is not a finite number")]
     SampleNotFinite {
+        /// Index of the sample, from 0.
         index: usize,
+        /// Which value: the time or the load.
         what: &'static str,
+        /// The value given.
         value: f64,
     },
+    /// Job autonomy: the pack still spills charge at full after this many counted job cycles (the limit), so the run-out time was not found.
     #[error("job autonomy: the pack still spills charge at full after {0} counted cycles")]
     CycleLimit(usize),
+    /// [`tables::smallest_pack_for_job`] was given no pack sizes.
     #[error("no pack sizes to choose from")]
     NoPackSizes,
+    /// The equivalent-circuit model or the generator's engine is invalid or cannot deliver what is asked.
     #[error("{what}: {reason}")]
-    Ecm { what: &'static str, reason: String },
+    Ecm {
+        /// Which part ("generator engine", "generator", an ECM input).
+        what: &'static str,
+        /// What is wrong, as text.
+        reason: String,
+    },
 }
 
 /// A battery pack (SI). Build with [`Pack::lossless`] or [`Pack::typical`] and adjust the fields;
@@ -296,6 +345,7 @@ impl Charger {
         Ok(charger)
     }
 
+    /// Refuses a negative, NaN or infinite charger power.
     pub fn validate(&self) -> Result<(), BatteryError> {
         if !(self.power >= 0.0 && self.power.is_finite()) {
             return Err(BatteryError::Negative {

@@ -14,7 +14,9 @@ use super::{BoreError, BorePath, Section};
 /// HDD design inputs (SI, angles in rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HddDesign {
+    /// Inclination of the entry tangent below the horizontal, rad, in (0, π/2).
     pub entry_angle: f64,
+    /// Angle of the exit tangent above the horizontal (the bore rises to the exit), rad, in (0, π/2).
     pub exit_angle: f64,
     /// Depth of the horizontal run below the entry point, m.
     pub depth: f64,
@@ -31,14 +33,20 @@ pub struct HddDesign {
 /// Measured lengths of the five pieces, m.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct DesignSolution {
+    /// Straight entry tangent from the entry point, m.
     pub entry_tangent: f64,
+    /// Entry bend from the entry angle to level, m.
     pub entry_bend: f64,
+    /// Horizontal run at the design depth, m.
     pub horizontal_run: f64,
+    /// Exit bend from level to the exit angle, m.
     pub exit_bend: f64,
+    /// Straight exit tangent up to the exit point, m.
     pub exit_tangent: f64,
 }
 
 impl DesignSolution {
+    /// Total measured length of the five pieces, m.
     pub fn measured_length(&self) -> f64 {
         self.entry_tangent
             + self.entry_bend

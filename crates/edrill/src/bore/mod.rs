@@ -43,24 +43,50 @@ pub struct Station {
 /// A control point of the path: the direction at a measured length.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Node {
+    /// Measured length from the entry point, m.
     pub s: f64,
+    /// Inclination below the horizontal, rad (positive diving).
     pub inclination: f64,
+    /// Azimuth clockwise from north, rad.
     pub azimuth: f64,
 }
 
 /// Why a path was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BoreError {
+    /// Fewer than two nodes were given (the number given).
     #[error("the path needs at least two stations, got {0}")]
     TooFewNodes(usize),
+    /// A node's measured length does not exceed the previous one's.
     #[error("station {index}: measured length {s} m does not increase (previous {previous} m)")]
-    NotIncreasing { index: usize, s: f64, previous: f64 },
+    NotIncreasing {
+        /// Index of the node, from 0.
+        index: usize,
+        /// Its measured length, m.
+        s: f64,
+        /// The previous node's measured length, m.
+        previous: f64,
+    },
+    /// A node's inclination lies outside [−90°, 90°] (or is NaN).
     #[error("station {index}: inclination {degrees:.3}° is outside [-90°, 90°]")]
-    InclinationOutOfRange { index: usize, degrees: f64 },
+    InclinationOutOfRange {
+        /// Index of the node, from 0.
+        index: usize,
+        /// Its inclination, degrees.
+        degrees: f64,
+    },
+    /// An explicit section is invalid or does not join the previous one.
     #[error("section {index}: {reason}")]
-    BadSection { index: usize, reason: String },
+    BadSection {
+        /// Index of the section, from 0.
+        index: usize,
+        /// What is wrong, as text.
+        reason: String,
+    },
+    /// An [`HddDesign`] has no solution (bad angles or lengths, a bend deeper than the crossing): why.
     #[error("the design cannot close: {0}")]
     DesignCannotClose(String),
+    /// A discretisation step is not positive (the step given, m).
     #[error("discretization step {0} m must be positive")]
     BadStep(f64),
 }
@@ -68,7 +94,9 @@ pub enum BoreError {
 /// A bend tighter than the rods allow.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TightBend {
+    /// Measured length where the bend starts, m.
     pub s_start: f64,
+    /// Measured length where the bend ends, m.
     pub s_end: f64,
     /// Radius of the bend, m.
     pub radius: f64,
@@ -189,6 +217,7 @@ impl BorePath {
         Ok(Self { nodes, positions })
     }
 
+    /// The control points the path was built from, in order of measured length.
     pub fn nodes(&self) -> &[Node] {
         &self.nodes
     }

@@ -33,6 +33,7 @@ pub const PROFILE_STEP: f64 = 0.1;
 /// A utility or obstacle in the profile plane.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Obstacle {
+    /// Name of the utility or obstacle (for output).
     pub name: String,
     /// `(horizontal distance from the entry, depth below the entry)`, m.
     pub start: [f64; 2],
@@ -47,6 +48,7 @@ pub struct Obstacle {
 /// Everything the plan needs (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanInput<'a> {
+    /// The bore path the rods follow.
     pub path: &'a BorePath,
     /// Length of one rod, m.
     pub rod_length: f64,
@@ -55,6 +57,7 @@ pub struct PlanInput<'a> {
     /// Ground profile: `(horizontal distance, elevation above the entry)`, m, increasing in
     /// distance and covering the bore; `None`: flat ground at the entry's level.
     pub ground: Option<Vec<(f64, f64)>>,
+    /// Utilities and obstacles whose clearance is checked.
     pub obstacles: Vec<Obstacle>,
     /// Diameter of the hole the clearance is measured from (the final ream), m.
     pub hole_diameter: f64,
@@ -90,10 +93,12 @@ pub struct RodRow {
 /// The clearance reached to one obstacle.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ClearanceCheck {
+    /// Name of the obstacle.
     pub name: String,
     /// Between the obstacle's outside and the hole's wall at the closest point, m (negative: the
     /// hole cuts into it).
     pub clearance_m: f64,
+    /// Clearance the obstacle requires, m.
     pub required_clearance_m: f64,
     /// Measured length of the bore's closest point, m.
     pub s_m: f64,
@@ -104,7 +109,9 @@ pub struct ClearanceCheck {
 /// One point of the profile (for plots).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ProfilePoint {
+    /// Measured length from the entry, m.
     pub s_m: f64,
+    /// Horizontal distance from the entry along the plan projection, m.
     pub horizontal_m: f64,
     /// Below the entry, m.
     pub depth_m: f64,
@@ -115,39 +122,70 @@ pub struct ProfilePoint {
 /// The plan.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Plan {
+    /// One row per rod, at each rod's far end.
     pub rods: Vec<RodRow>,
+    /// The clearance reached to each obstacle, in the input's order.
     pub clearances: Vec<ClearanceCheck>,
+    /// The bore's centreline and the ground along it, for plots.
     pub profile: Vec<ProfilePoint>,
 }
 
 /// Why a plan input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
+    /// A length that must be positive is zero, negative, NaN or infinite.
     #[error("{what} must be positive and finite, got {value} m")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// Name of the length.
+        what: &'static str,
+        /// The value given, m.
+        value: f64,
+    },
+    /// A length or diameter is negative, NaN or infinite.
     #[error("{what} must be zero or positive and finite, got {value} m")]
-    Negative { what: String, value: f64 },
+    Negative {
+        /// Name of the input (an obstacle's is named).
+        what: String,
+        /// The value given, m.
+        value: f64,
+    },
+    /// A ground point's or obstacle's coordinate is NaN or infinite.
     #[error("{what} must be finite, got {value}")]
-    NotFinite { what: String, value: f64 },
+    NotFinite {
+        /// Which point or obstacle.
+        what: String,
+        /// The value given.
+        value: f64,
+    },
+    /// The ground profile has fewer than two points (the number given).
     #[error("the ground profile needs at least two points, got {0}")]
     TooFewGroundPoints(usize),
+    /// The ground profile's horizontal distances do not increase.
     #[error(
         "ground point {index}: horizontal distance {distance} m does not increase (previous \
          {previous} m)"
     )]
     GroundNotIncreasing {
+        /// Index of the point, from 0.
         index: usize,
+        /// Its horizontal distance, m.
         distance: f64,
+        /// The previous point's horizontal distance, m.
         previous: f64,
     },
+    /// The ground profile does not cover the bore's horizontal extent.
     #[error(
         "the ground profile spans {from} m to {to} m but the bore runs from {bore_from:.3} m to \
          {bore_to:.3} m horizontally"
     )]
     GroundTooShort {
+        /// First horizontal distance of the ground profile, m.
         from: f64,
+        /// Last horizontal distance of the ground profile, m.
         to: f64,
+        /// Horizontal distance where the bore starts, m.
         bore_from: f64,
+        /// Horizontal distance where the bore ends, m.
         bore_to: f64,
     },
 }

@@ -11,6 +11,7 @@ use super::{BoreError, BorePath, Node, dogleg, tangent};
 /// One piece of an explicit path.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Section {
+    /// A straight piece of the given length; its direction is the previous section's end direction.
     Straight {
         /// m
         length: f64,
@@ -19,6 +20,7 @@ pub enum Section {
         /// rad; as `inclination`.
         azimuth: Option<f64>,
     },
+    /// A circular arc of the given radius to a new inclination, optionally turning in azimuth.
     Arc {
         /// m
         radius: f64,

@@ -8,8 +8,11 @@ use super::{BoreError, BorePath, Node};
 /// One survey reading (SI, angles in rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurveyStation {
+    /// Measured length from the entry point, m.
     pub measured_length: f64,
+    /// Inclination below the horizontal, rad (positive diving).
     pub inclination: f64,
+    /// Azimuth clockwise from north, rad.
     pub azimuth: f64,
 }
 

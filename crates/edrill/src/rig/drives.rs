@@ -30,30 +30,65 @@ pub struct RatedCurve {
 /// Why a drive was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DriveError {
+    /// A rating, speed or gear ratio is zero, negative, NaN or infinite.
     #[error("{what} must be positive, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The base speed of a rated curve exceeds its maximum speed.
     #[error("base speed {base} must not exceed the maximum speed {max}")]
-    BaseAboveMax { base: f64, max: f64 },
+    BaseAboveMax {
+        /// Base speed, rad/s (or m/s).
+        base: f64,
+        /// Maximum speed, rad/s (or m/s).
+        max: f64,
+    },
+    /// A tabulated curve gives two efforts at the same speed (a jump).
     #[error(
         "drive curve is not continuous at speed {speed}: the effort jumps from {below} to {above}"
     )]
-    Discontinuous { speed: f64, below: f64, above: f64 },
+    Discontinuous {
+        /// The repeated speed.
+        speed: f64,
+        /// Effort of the first point at that speed.
+        below: f64,
+        /// Effort of the second point.
+        above: f64,
+    },
+    /// A tabulated curve's speeds do not increase.
     #[error("drive curve point {index}: speed {speed} does not increase (previous {previous})")]
     NotIncreasing {
+        /// Index of the point, counted from 1.
         index: usize,
+        /// Its speed.
         speed: f64,
+        /// The previous point's speed.
         previous: f64,
     },
+    /// A tabulated point's speed or effort is negative, NaN or infinite.
     #[error("drive curve point {index}: {what} {value} must be finite and not negative")]
     BadPoint {
+        /// Index of the point, counted from 1.
         index: usize,
+        /// "speed" or "effort".
         what: &'static str,
+        /// The value given.
         value: f64,
     },
+    /// A tabulated curve has fewer than 2 points (the number given).
     #[error("a tabulated drive curve needs at least 2 points, got {0}")]
     TooFewPoints(usize),
+    /// An efficiency does not lie in (0, 1].
     #[error("{what} {value} must lie in (0, 1]")]
-    EfficiencyOutOfRange { what: &'static str, value: f64 },
+    EfficiencyOutOfRange {
+        /// Which efficiency (gearbox or motor).
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
 }
 
 /// Which part of a curve limits the effort at a speed.
@@ -69,6 +104,7 @@ pub enum LimitKind {
 }
 
 impl RatedCurve {
+    /// A constant-torque / constant-power curve: `rated_effort` (N·m or N) up to `base_speed`, constant power up to `max_speed` (rad/s or m/s); refuses non-positive values and a base above the maximum.
     pub fn new(rated_effort: f64, base_speed: f64, max_speed: f64) -> Result<Self, DriveError> {
         for (what, value) in [
             ("rated torque or force", rated_effort),
@@ -182,6 +218,7 @@ impl TabulatedCurve {
         })
     }
 
+    /// Highest speed of the table (its last point), rad/s or m/s.
     pub fn max_speed(&self) -> f64 {
         *self.speeds.last().expect("at least two points")
     }
@@ -201,6 +238,7 @@ impl TabulatedCurve {
         e0 + (e1 - e0) * (speed - s0) / (s1 - s0)
     }
 
+    /// Which limit applies at `speed` (magnitude): the flat start (effort), the falling part (power) or beyond the last speed.
     pub fn limit_kind(&self, speed: f64) -> LimitKind {
         let speed = speed.abs();
         if speed > self.max_speed() {
@@ -225,11 +263,14 @@ impl TabulatedCurve {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DriveCurve {
+    /// Constant torque up to the base speed, constant power up to the maximum speed.
     ConstantPower(RatedCurve),
+    /// A tabulated (speed, largest effort) curve, linear in between.
     Tabulated(TabulatedCurve),
 }
 
 impl DriveCurve {
+    /// Largest torque or force at `speed` (magnitude), zero beyond the maximum speed.
     pub fn max_effort(&self, speed: f64) -> f64 {
         match self {
             DriveCurve::ConstantPower(e) => e.max_effort(speed),
@@ -237,6 +278,7 @@ impl DriveCurve {
         }
     }
 
+    /// Which limit applies at `speed` (magnitude).
     pub fn limit_kind(&self, speed: f64) -> LimitKind {
         match self {
             DriveCurve::ConstantPower(e) => e.limit_kind(speed),
@@ -244,6 +286,7 @@ impl DriveCurve {
         }
     }
 
+    /// Highest speed of the curve, rad/s (or m/s for a linear motor).
     pub fn max_speed(&self) -> f64 {
         match self {
             DriveCurve::ConstantPower(e) => e.max_speed,
@@ -280,6 +323,7 @@ pub struct Gearbox {
 pub struct Drive {
     /// Curve at the motor shaft (N·m against rad/s).
     pub motor: DriveCurve,
+    /// The gearbox between motor and output (ratio i, efficiency η_gb).
     pub gearbox: Gearbox,
     /// Electrical-to-shaft efficiency of motor and inverter η_m.
     pub motor_efficiency: f64,
@@ -309,6 +353,7 @@ fn unit_interval(what: &'static str, value: f64) -> Result<(), DriveError> {
 }
 
 impl Drive {
+    /// A drive from a motor curve, a gearbox and the motor-plus-inverter efficiency η_m; refuses a non-positive ratio and efficiencies outside (0, 1].
     pub fn new(
         motor: DriveCurve,
         gearbox: Gearbox,
