@@ -10,12 +10,10 @@
 
 pub mod battery;
 pub mod bore;
-#[allow(missing_docs)]
 pub mod cutting;
 pub mod diesel;
 pub mod envelope;
 pub mod fracout;
-#[allow(missing_docs)]
 pub mod friction;
 pub mod hydraulics;
 #[allow(missing_docs)]
@@ -24,11 +22,8 @@ mod ode;
 pub mod pipe;
 pub mod pullback;
 pub mod rig;
-#[allow(missing_docs)]
 pub mod rods;
-#[allow(missing_docs)]
 pub mod soils;
-#[allow(missing_docs)]
 pub mod string;
 #[allow(missing_docs)]
 pub mod torsion;

@@ -47,6 +47,7 @@ pub struct Rods {
     pub contact_diameter: f64,
     /// Weight per length in air, N/m.
     pub weight_per_length: f64,
+    /// Steel of the rods: density, shear and Young's moduli (buoyancy, torsional stiffness, inertia).
     pub material: Material,
     /// Smallest bend radius the rods are allowed, m.
     pub min_bend_radius: f64,
@@ -55,12 +56,24 @@ pub struct Rods {
 /// Why a rod string was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RodsError {
+    /// The inner diameter is not smaller than the outer one.
     #[error("inner diameter {inner} m must be smaller than the outer diameter {outer} m")]
-    InnerNotSmaller { inner: f64, outer: f64 },
+    InnerNotSmaller {
+        /// Inner diameter, m.
+        inner: f64,
+        /// Outer diameter, m.
+        outer: f64,
+    },
+    /// A catalogue weight exceeds that of a solid steel bar of the rod's outer diameter.
     #[error(
         "catalogue weight {weight} N/m is more than a solid steel bar of that outer diameter weighs ({solid} N/m)"
     )]
-    WeightTooLarge { weight: f64, solid: f64 },
+    WeightTooLarge {
+        /// Catalogue weight in air, N/m.
+        weight: f64,
+        /// Weight of the solid bar, N/m.
+        solid: f64,
+    },
 }
 
 /// Rule of thumb for steel drill rods: 100 ft of bend radius per inch of outer diameter.

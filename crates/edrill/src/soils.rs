@@ -21,6 +21,7 @@ pub const KWH_PER_M3: f64 = 3.6e6;
 /// A soil and the energy per excavated volume it takes to cut it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Soil {
+    /// Name the soil is looked up by (e.g. "claystone").
     pub name: String,
     /// Specific cutting energy SE, Pa (= J/m³).
     pub specific_energy: f64,
@@ -31,10 +32,23 @@ pub struct Soil {
 /// Why a soil or a look-up was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SoilError {
+    /// A soil's specific energy is zero, negative or not finite.
     #[error("soil `{name}`: specific energy {value} Pa must be positive")]
-    NotPositive { name: String, value: f64 },
+    NotPositive {
+        /// Name of the soil.
+        name: String,
+        /// The specific energy given, Pa.
+        value: f64,
+    },
+    /// No soil of that name is in the library.
     #[error("unknown soil `{name}`; known soils: {known}")]
-    Unknown { name: String, known: String },
+    Unknown {
+        /// The name asked for.
+        name: String,
+        /// The library's names, comma-separated.
+        known: String,
+    },
+    /// A soil of that name is already in the library (the name).
     #[error("soil `{0}` is already in the library")]
     Duplicate(String),
 }
@@ -107,6 +121,7 @@ impl SoilLibrary {
         Ok(())
     }
 
+    /// Every soil of the library, in the order added.
     pub fn soils(&self) -> &[Soil] {
         &self.soils
     }

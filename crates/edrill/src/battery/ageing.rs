@@ -65,7 +65,7 @@ pub struct Stressors {
     pub depth_of_discharge: f64,
     /// Mean |C-rate|, 1/h.
     pub c_rate: f64,
-    /// Mean of the chunk's SOC samples (unweighted, as BLAST-Lite), fraction.
+    /// Mean of the chunk's SOC samples (unweighted), fraction.
     pub mean_soc: f64,
     /// Time-averaged rates, per model (see [`AgeingModel::rates`]).
     rates: [f64; 3],

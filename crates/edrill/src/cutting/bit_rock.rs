@@ -67,30 +67,52 @@ pub const DEFAULT_MAX_DEPTH_OF_CUT: f64 = 0.03;
 /// Why a bit–rock input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BitRockError {
+    /// A parameter of the law is out of range.
     #[error("bit-rock {field} = {value}: expected {expected}")]
     Parameter {
+        /// Name of the parameter.
         field: &'static str,
+        /// The value given.
         value: f64,
+        /// What it must be, as text.
         expected: &'static str,
     },
+    /// The tool face is invalid.
     #[error(transparent)]
     Face(#[from] CuttingError),
+    /// η_tool is so high that the cutting thrust's work alone exceeds `SE·A·v/η` at the largest depth of cut: no room is left for the contact part.
     #[error(
         "tool efficiency {efficiency} is too high for the contact part: the cutting thrust's work \
          alone exceeds SE·A·v/η at the largest depth of cut {max_depth_of_cut} m (need \
          1/η − 1 ≥ ζ·d_max/(2π·r_m) = {needed})"
     )]
     NoRoomForContact {
+        /// The tool efficiency η_tool given.
         efficiency: f64,
+        /// The largest depth of cut `d_max`, m per revolution.
         max_depth_of_cut: f64,
+        /// The least `1/η − 1` the law needs, `ζ·d_max/(2π·r_m)`.
         needed: f64,
     },
+    /// The tool does not turn forward (ω ≤ 0) or the advance is not finite.
     #[error(
         "the bit-rock law needs the tool to turn forward (ω = {omega} rad/s) at a finite advance (v = {v} m/s)"
     )]
-    NoRotation { omega: f64, v: f64 },
+    NoRotation {
+        /// Rotary speed given, rad/s.
+        omega: f64,
+        /// Advance speed given, m/s.
+        v: f64,
+    },
+    /// Driven kinematically, the depth of cut per revolution `d = 2π·v/ω` exceeds the cutter exposure `d_max`.
     #[error("depth of cut {depth} m per revolution is deeper than the cutters stand out ({max} m)")]
-    DepthBeyondExposure { depth: f64, max: f64 },
+    DepthBeyondExposure {
+        /// Depth of cut asked, m per revolution.
+        depth: f64,
+        /// Largest depth of cut `d_max`, m per revolution.
+        max: f64,
+    },
+    /// The thrust on the tool face is negative or not finite (the value given, N).
     #[error("thrust on the tool face {0} N must be finite and not negative")]
     BadThrust(f64),
 }

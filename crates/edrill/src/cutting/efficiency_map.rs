@@ -33,18 +33,35 @@ pub struct EfficiencyPoint {
 /// Why a map was refused. `point` counts from 1 in the order given.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MapError {
+    /// Fewer points than the surface has coefficients.
     #[error(
         "an efficiency map needs at least {need} points for its {need} coefficients, got {got}"
     )]
-    TooFewPoints { got: usize, need: usize },
+    TooFewPoints {
+        /// Number of points given.
+        got: usize,
+        /// Number needed ([`COEFFICIENTS`]).
+        need: usize,
+    },
+    /// A measured efficiency does not lie in (0, 1].
     #[error("point {point}: efficiency {value} must lie in (0, 1]")]
-    EfficiencyOutOfRange { point: usize, value: f64 },
-    #[error("point {point}: {what} {value} is not a finite number")]
-    NotFinite {
+    EfficiencyOutOfRange {
+        /// Index of the point, from 1.
         point: usize,
-        what: &'static str,
+        /// The efficiency given.
         value: f64,
     },
+    /// A point's speed or efficiency is NaN or infinite.
+    #[error("point {point}: {what} {value} is not a finite number")]
+    NotFinite {
+        /// Index of the point, from 1.
+        point: usize,
+        /// Which value of the point.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The points do not determine the quadratic surface (collinear, on a conic, or repeated).
     #[error(
         "the points do not determine a quadratic surface (they lie on a line or a conic, or repeat); spread them over (v, ω)"
     )]
@@ -54,6 +71,7 @@ pub enum MapError {
 /// How well the surface fits its points, in η.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct FitReport {
+    /// Number of measured points fitted.
     pub points: usize,
     /// Root mean square of `η_fit − η_measured`.
     pub rms_residual: f64,
@@ -64,6 +82,7 @@ pub struct FitReport {
 /// η at one query point.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct MapValue {
+    /// Tool efficiency η_tool from the surface, in (0, 1).
     pub efficiency: f64,
     /// The point lies outside the convex hull of the measured (v, ω).
     pub extrapolated: bool,
@@ -80,6 +99,7 @@ pub struct EfficiencyMap {
     /// Convex hull of the normalised data, counter-clockwise.
     hull: Vec<(f64, f64)>,
     points: Vec<EfficiencyPoint>,
+    /// How well the surface fits its measured points.
     pub fit: FitReport,
 }
 
@@ -236,6 +256,7 @@ impl EfficiencyMap {
         (0..n).any(|i| cross(self.hull[i], self.hull[(i + 1) % n], p) < -1e-12)
     }
 
+    /// η_tool at (v, ω) (m/s, its magnitude; rad/s), flagged where it extrapolates.
     pub fn evaluate(&self, advance: f64, omega: f64) -> MapValue {
         MapValue {
             efficiency: self.efficiency(advance, omega),

@@ -27,39 +27,73 @@ pub const DEFAULT_TOOL_EFFICIENCY: f64 = 0.35;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ToolFace {
     /// A pilot bit cutting a full circle of the given diameter, m.
-    Pilot { diameter: f64 },
+    Pilot {
+        /// Bit diameter, m.
+        diameter: f64,
+    },
     /// A reamer of `diameter` enlarging a hole of `pilot_diameter`, m.
-    Reamer { diameter: f64, pilot_diameter: f64 },
+    Reamer {
+        /// Reamer diameter, m.
+        diameter: f64,
+        /// Diameter of the pilot hole it enlarges, m.
+        pilot_diameter: f64,
+    },
 }
 
 /// Why a cutting input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CuttingError {
+    /// A reamer is not larger than the pilot hole it follows.
     #[error("reamer diameter {diameter} m must be larger than the pilot hole {pilot} m it follows")]
-    ReamerNotLarger { diameter: f64, pilot: f64 },
+    ReamerNotLarger {
+        /// Reamer diameter, m.
+        diameter: f64,
+        /// Pilot hole diameter, m.
+        pilot: f64,
+    },
+    /// A constant tool efficiency does not lie in (0, 1] (the value given).
     #[error("tool efficiency {0} must lie in (0, 1]")]
     EfficiencyOutOfRange(f64),
+    /// The specific energy is zero, negative or not finite (the value given, Pa).
     #[error("specific energy {0} Pa must be positive")]
     NegativeSpecificEnergy(f64),
+    /// At the given thrust the mast's share `P·v` alone exceeds the cutting power `W_drill`, so the rotary would have negative work.
     #[error(
         "the thrust alone takes {mast_power:.1} W, more than the {drilling_power:.1} W the cut needs"
     )]
     ThrustExceedsCut {
+        /// Mast share `W_md = P·v`, W.
         mast_power: f64,
+        /// Cutting power `W_drill`, W.
         drilling_power: f64,
     },
+    /// The tool does not turn forward (ω ≤ 0 or NaN) or does not advance (v = 0 or NaN).
     #[error("a cut needs the tool to turn and advance (ω = {omega} rad/s, v = {v} m/s)")]
-    NoMotion { omega: f64, v: f64 },
+    NoMotion {
+        /// Rotary speed given, rad/s.
+        omega: f64,
+        /// Advance speed given, m/s.
+        v: f64,
+    },
+    /// A tool diameter is zero, negative or not finite (the value given, m).
     #[error("tool diameter {0} m must be positive")]
     DiameterNotPositive(f64),
+    /// The tool's rotary speed window is not `0 ≤ min < max`, both finite.
     #[error("tool rotary speed window [{min}, {max}] rad/s must have 0 ≤ min < max, both finite")]
-    BadSpeedWindow { min: f64, max: f64 },
+    BadSpeedWindow {
+        /// Lowest rotary speed given, rad/s.
+        min: f64,
+        /// Highest rotary speed given, rad/s.
+        max: f64,
+    },
 }
 
 /// Tool efficiency `η_tool`: constant or mapped over (v, ω).
 #[derive(Debug, Clone, PartialEq)]
 pub enum ToolEfficiency {
+    /// The same η_tool at every (v, ω) (0.35 in the paper), in (0, 1].
     Constant(f64),
+    /// η_tool fitted over (v, ω) from measured points.
     Map(EfficiencyMap),
 }
 
@@ -83,11 +117,13 @@ impl Default for ToolEfficiency {
 /// A drilling tool: its face, the rotary speeds it is run at, its efficiency (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tool {
+    /// Pilot bit or reamer: sets the face area `A`.
     pub face: ToolFace,
     /// Lowest rotary speed the tool may turn at, rad/s.
     pub min_rotary_speed: f64,
     /// Highest rotary speed, rad/s.
     pub max_rotary_speed: f64,
+    /// Tool efficiency η_tool: constant or mapped.
     pub efficiency: ToolEfficiency,
 }
 

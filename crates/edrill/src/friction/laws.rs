@@ -29,10 +29,23 @@
 /// Why a friction law was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LawError {
+    /// A parameter that must be positive is zero, negative, NaN or infinite.
     #[error("friction law: {what} must be positive and finite, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// Name of the parameter.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A parameter is negative, NaN or infinite.
     #[error("friction law: {what} must be zero or positive and finite, got {value}")]
-    Negative { what: &'static str, value: f64 },
+    Negative {
+        /// Name of the parameter.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The static ratio `r_s` is below 1 or not finite (the value given).
     #[error("friction law: static ratio {0} must be at least 1 (static ≥ kinetic)")]
     StaticBelowKinetic(f64),
 }
@@ -51,12 +64,16 @@ pub enum Band {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(tag = "law", rename_all = "kebab-case")]
 pub enum FrictionLaw {
+    /// Regularised Coulomb: `T_f = T_c·tanh(ω/ω_ε)` or `T_c·clamp(ω/ω_ε, −1, 1)`.
     Coulomb {
+        /// How the law crosses zero speed (tanh or linear band).
         band: Band,
         /// `ω_ε`, rad/s.
         band_speed: f64,
     },
+    /// Stribeck: `T_f = [T_c + (T_s − T_c)·e^{−(ω/ω_s)²}]·tanh(ω/ω_ε) + σ₂ω`.
     Stribeck {
+        /// Static ratio `r_s = T_s/T_c` (≥ 1).
         static_ratio: f64,
         /// `ω_s`, rad/s.
         stribeck_speed: f64,
@@ -65,14 +82,18 @@ pub enum FrictionLaw {
         /// `σ₂`, N·m·s/rad.
         viscous: f64,
     },
+    /// Karnopp stick-slip: holds the body up to `T_s` inside `|ω| ≤ ω_b`, `T_c·sign ω` outside, blended over `ω_b < |ω| < 2ω_b`.
     Karnopp {
+        /// Static ratio `r_s = T_s/T_c` (≥ 1).
         static_ratio: f64,
         /// `ω_b`, rad/s.
         band_speed: f64,
         /// `τ`, s.
         relaxation_time: f64,
     },
+    /// LuGre bristle model with deflection `z`: `T_f = (T_c/z_c)(z + τ_b ż) + σ₂ω`.
     LuGre {
+        /// Static ratio `r_s = T_s/T_c` (≥ 1), in `g(ω)`.
         static_ratio: f64,
         /// `ω_s`, rad/s.
         stribeck_speed: f64,

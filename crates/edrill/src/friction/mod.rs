@@ -101,8 +101,11 @@ pub struct RigLoads {
 pub struct StationLoad {
     /// Measured length from the rig, m.
     pub s_m: f64,
+    /// Axial force, N (tension positive).
     pub axial_force_n: f64,
+    /// Torque in the string, N·m (positive in the drilling direction).
     pub torque_nm: f64,
+    /// Wall normal force per length `N`, N/m.
     pub normal_force_n_per_m: f64,
 }
 
@@ -111,6 +114,7 @@ pub struct StationLoad {
 pub struct TorqueDrag {
     /// From the rig (s = 0) to the tool.
     pub stations: Vec<StationLoad>,
+    /// Axial force, torque and friction at the rig end (s = 0).
     pub rig: RigLoads,
 }
 
