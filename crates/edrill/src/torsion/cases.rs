@@ -197,6 +197,7 @@ impl ReamingCase {
         Ok(self.string_length.min(self.path.length()))
     }
 
+    /// The case's string as a lumped chain (half-end lumping), of the case's length.
     pub fn lumped_string(&self) -> Result<LumpedString, TorsionError> {
         Ok(LumpedString {
             rods: self.string.rods().clone(),
@@ -208,6 +209,7 @@ impl ReamingCase {
         })
     }
 
+    /// Stations and wall friction along the case's string, in elements of at most a quarter of a lumped element (and one rod).
     pub fn wall(&self) -> Result<WallContact, TorsionError> {
         let length = self.length()?;
         let n = self.dynamics.elements.max(1) as f64;
@@ -220,6 +222,7 @@ impl ReamingCase {
         })
     }
 
+    /// The case's tool and soil model: face, SE, η_tool, k_power, nominal advance and rotary speed.
     pub fn cutting(&self) -> CuttingLoad {
         CuttingLoad {
             face: self.face,

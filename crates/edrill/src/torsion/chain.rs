@@ -30,6 +30,7 @@ pub struct Chain {
 /// The rod string of a given length cut into `elements` lumped elements.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LumpedString {
+    /// The rods: section, material and weight.
     pub rods: Rods,
     /// String length, m.
     pub length: f64,
@@ -40,6 +41,7 @@ pub struct LumpedString {
     /// Damping ratio of the lowest mode (fixed at the rotary) given by stiffness-proportional
     /// damping `C = (2ζ/ω₁) K`; the mode n then has `ζ ω_n/ω₁`.
     pub damping_ratio: f64,
+    /// How the element inertias are shared between the nodes.
     pub lumping: Lumping,
 }
 

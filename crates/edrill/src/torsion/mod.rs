@@ -100,34 +100,72 @@ pub use stability::{OperatingPoint, Stability, operating_point, stability};
 /// Why a torsion model was refused or failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TorsionError {
+    /// A chain or string was asked with `n_d = 0` elements.
     #[error("the number of elements n_d must be at least 1, got 0")]
     NoElements,
+    /// An input that must not be negative is negative or NaN.
     #[error("{what} must not be negative, got {value}")]
-    Negative { what: &'static str, value: f64 },
+    Negative {
+        /// Name of the input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An input that must be positive is zero, negative or NaN.
     #[error("{what} must be positive, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// Name of the input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A ratio does not lie strictly between 0 and 1.
     #[error("{what} must lie strictly between 0 and 1, got {value}")]
-    NotFraction { what: &'static str, value: f64 },
+    NotFraction {
+        /// Name of the ratio.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A chain's lists do not fit together (`n_d + 1` inertias, `n_d` springs and dampers), or the axial chain has another number of elements than the torsional one.
     #[error("chain shape: {inertias} node inertias, {springs} springs, {dampers} dampers")]
     Shape {
+        /// Number of node inertias (or masses) given.
         inertias: usize,
+        /// Number of springs (elements).
         springs: usize,
+        /// Number of dampers given.
         dampers: usize,
     },
+    /// A friction law's parameters are invalid.
     #[error(transparent)]
     Law(#[from] crate::friction::laws::LawError),
+    /// The cutting inputs are invalid.
     #[error(transparent)]
     Cutting(#[from] crate::cutting::CuttingError),
+    /// The bore path is invalid.
     #[error(transparent)]
     Bore(#[from] crate::bore::BoreError),
+    /// The rods are invalid.
     #[error(transparent)]
     Rods(#[from] crate::rods::RodsError),
+    /// The string description is invalid.
     #[error(transparent)]
     String(#[from] crate::string::StringError),
+    /// The dynamic string needs a drive with a constant-power envelope, and that drive is tabulated.
     #[error("the dynamic string needs a constant-power {drive} drive (an envelope, not a table)")]
-    NotConstantPower { drive: &'static str },
+    NotConstantPower {
+        /// Which drive ("rotary" or "mast").
+        drive: &'static str,
+    },
+    /// The ODE solver failed or the state became non-finite.
     #[error("the solver failed at t = {time:.6} s: {cause}")]
-    Solver { time: f64, cause: String },
+    Solver {
+        /// Simulated time reached, s.
+        time: f64,
+        /// diffsol's message, or what was not finite.
+        cause: String,
+    },
 }
 
 #[cfg(test)]

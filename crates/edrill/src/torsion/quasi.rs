@@ -15,10 +15,15 @@ use crate::rig::RatedCurve;
 /// One operating point (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuasiStaticInput {
+    /// The string in the hole (rods, length, elements), for its natural frequencies and twist.
     pub string: LumpedString,
+    /// Stations and wall friction along the string, for torque & drag.
     pub wall: WallContact,
+    /// The tool and soil model giving the thrust `P = P₀b` and torque `T = T₀b`.
     pub cutting: CuttingLoad,
+    /// The rotary's torque envelope at the output, against which the rig torque is checked.
     pub rotary: RatedCurve,
+    /// The mast's force envelope, against which the rig axial force is checked.
     pub mast: RatedCurve,
     /// rad/s.
     pub rotary_speed: f64,
@@ -29,14 +34,23 @@ pub struct QuasiStaticInput {
 /// The same quantities as a dynamic run, for one step.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct QuasiStaticStep {
+    /// Natural frequencies of the chain fixed at the rotary, Hz, lowest first.
     pub natural_frequencies_hz: Vec<f64>,
+    /// The rig torque exceeds the rotary's envelope at ω, or the rig force the mast's at v.
     pub stalled: bool,
+    /// Static twist `θ_rig − θ_tool = ∫M/(GJ) ds`, rad.
     pub windup_rad: f64,
+    /// Torque at the rotary, N·m.
     pub rotary_torque_nm: f64,
+    /// Rotary output power `T·ω`, W.
     pub rotary_power_w: f64,
+    /// Axial force at the rig, N (tension positive).
     pub mast_force_n: f64,
+    /// Mast output power `F·v`, W.
     pub mast_power_w: f64,
+    /// Thrust on the tool face `P`, N.
     pub thrust_n: f64,
+    /// Cutting torque at the tool `T`, N·m.
     pub tool_torque_nm: f64,
 }
 

@@ -46,6 +46,7 @@ pub struct OperatingPoint {
     pub jacobian: DMatrix<f64>,
     /// Eigenvalues of `jacobian`, 1/s.
     pub eigenvalues: Vec<Complex<f64>>,
+    /// The least stable mode: growth rate, frequency and whether every mode decays.
     pub stability: Stability,
 }
 

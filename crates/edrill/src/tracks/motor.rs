@@ -41,10 +41,14 @@ use crate::rig::Gearbox;
 /// A drive parameter outside its range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MotorError {
+    /// A motor, gearbox or controller parameter lies outside its range.
     #[error("{field} = {value} is out of range: expected {expected}")]
     OutOfRange {
+        /// Name of the parameter.
         field: &'static str,
+        /// The value given.
         value: f64,
+        /// What it must be, as text.
         expected: &'static str,
     },
 }
@@ -81,6 +85,7 @@ impl InductionMotor {
         }
     }
 
+    /// Checks the motor: rated power and base speed > 0, breakdown ratio ≥ 1, maximum speed ≥ base speed, rotor inertia ≥ 0, efficiency in (0, 1].
     pub fn validate(&self) -> Result<(), MotorError> {
         check(
             "motor rated_power",
@@ -163,6 +168,7 @@ impl Gearbox {
         }
     }
 
+    /// Checks the gearbox: ratio > 0, efficiency in (0, 1].
     pub fn validate(&self) -> Result<(), MotorError> {
         check("gear ratio", self.ratio, self.ratio > 0.0, "> 0")?;
         check(
@@ -208,6 +214,7 @@ impl SpeedController {
         }
     }
 
+    /// Checks the controller: gains ≥ 0 and a positive sample time.
     pub fn validate(&self) -> Result<(), MotorError> {
         check(
             "controller proportional_gain",

@@ -36,7 +36,9 @@ pub enum SlopeLimit {
 pub struct Gradeability {
     /// Steepest slope it can climb, rad (0 when it cannot even move on the flat).
     pub max_slope: f64,
+    /// The same steepest slope as a grade, % (`100·tan α`).
     pub max_slope_percent: f64,
+    /// What limits the climb: the soil (tracks saturate) or the motors.
     pub limit: SlopeLimit,
     /// Slope where the tracks saturate, %; `None` when they hold up to the vertical (a
     /// cohesion large enough to carry the weight alone, as Mohr-Coulomb allows).
@@ -65,6 +67,7 @@ pub enum SteadyRegime {
 /// A steady straight run (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SteadyState {
+    /// Whether the drive holds the asked speed or sits on its torque envelope.
     pub regime: SteadyRegime,
     /// Ground speed, m/s.
     pub speed: f64,
@@ -297,6 +300,7 @@ pub fn top_speed(vehicle: &Vehicle, soil: &TerrainSoil) -> Result<f64, Simulatio
 /// Whether the installed motors suffice for Table II's 5 km/h and 30 %.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Assessment {
+    /// Gradeability on the soil of the assessment.
     pub gradeability: Gradeability,
     /// Top speed on the flat, m/s.
     pub top_speed: f64,
@@ -357,18 +361,24 @@ pub struct Transit {
     pub energy_regenerated: f64,
     /// Ground speeds out and back, m/s.
     pub speed_out: f64,
+    /// Ground speed on the way back, m/s.
     pub speed_back: f64,
 }
 
 /// Why a transit is impossible.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TransitError {
+    /// The vehicle or the soil is invalid, or the simulation failed.
     #[error(transparent)]
     Model(#[from] SimulationError),
+    /// The rig cannot hold a steady run on the slope of one leg.
     #[error("the rig cannot travel {direction} the {percent:.1} % slope: {reason}")]
     Impassable {
+        /// Which leg: "up" or "down".
         direction: &'static str,
+        /// The slope of that leg, %.
         percent: f64,
+        /// Why: it cannot stand on it, the tracks saturate, or the motors run out of torque.
         reason: &'static str,
     },
 }

@@ -35,15 +35,25 @@ pub struct TerrainSoil {
 /// A soil parameter outside its physical range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SoilError {
+    /// A terrain parameter lies outside its physical range.
     #[error("soil `{soil}`: {field} = {value} is out of range: expected {expected}")]
     OutOfRange {
+        /// Name of the soil.
         soil: String,
+        /// Name of the parameter.
         field: &'static str,
+        /// The value given.
         value: f64,
+        /// What it must be, as text.
         expected: &'static str,
     },
+    /// Both `k_c` and `k_φ` are zero, so the soil carries no pressure.
     #[error("soil `{soil}`: k_c and k_φ are both zero, so the soil carries no pressure")]
-    NoBearing { soil: String },
+    NoBearing {
+        /// Name of the soil.
+        soil: String,
+    },
+    /// No terrain soil preset of that name (the name asked for).
     #[error("unknown terrain soil preset `{0}`; known: {known}", known = TerrainSoil::PRESET_NAMES.join(", "))]
     UnknownPreset(String),
 }
