@@ -16,7 +16,6 @@ pub mod envelope;
 pub mod fracout;
 pub mod friction;
 pub mod hydraulics;
-#[allow(missing_docs)]
 pub mod mission;
 mod ode;
 pub mod pipe;
@@ -25,8 +24,6 @@ pub mod rig;
 pub mod rods;
 pub mod soils;
 pub mod string;
-#[allow(missing_docs)]
 pub mod torsion;
-#[allow(missing_docs)]
 pub mod tracks;
 pub mod units;

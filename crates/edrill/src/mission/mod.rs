@@ -68,8 +68,9 @@ pub struct Handling {
     pub break_time: f64,
     /// Time to make up the joints, s.
     pub make_time: f64,
-    /// Torque and speed of the rotary while making or breaking, N·m and rad/s.
+    /// Rotary torque while making or breaking a joint, N·m.
     pub joint_torque: f64,
+    /// Rotary speed while making or breaking, rad/s.
     pub joint_speed: f64,
     /// Time for the loader to bring or take a rod, s.
     pub loader_time: f64,

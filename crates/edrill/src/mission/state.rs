@@ -14,9 +14,11 @@ use serde::Serialize;
 pub enum PhaseKind {
     /// Tracking into position and anchoring.
     Installation,
+    /// The pilot bore: a small tool pushed from the rig to the exit, rods added one by one.
     PilotBore,
     /// Changing the tool at the exit side, setting up the next pass.
     ToolChange,
+    /// Reaming: a larger tool pulled back toward the rig, rods removed one by one.
     Reaming,
     /// Pulling the product pipe in behind the reamer.
     Pullback,
@@ -25,6 +27,7 @@ pub enum PhaseKind {
 }
 
 impl PhaseKind {
+    /// The string is in the hole and the mast strokes (pilot bore, reaming, pullback).
     pub fn is_drilling(self) -> bool {
         matches!(self, Self::PilotBore | Self::Reaming | Self::Pullback)
     }
@@ -74,18 +77,24 @@ pub enum HandlingStep {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Activity {
+    /// Travelling on the tracks (into position or away).
     Tracking,
+    /// Setting or lifting the anchors.
     Anchoring,
+    /// Setting up a tool at the exit side.
     Setup,
     /// Drilling or pulling through one mast stroke.
     Stroke,
+    /// One step of adding or removing a rod between strokes.
     Handling(HandlingStep),
 }
 
 /// Where the job is: the index of its phase in the plan, and the activity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct State {
+    /// Index of the phase in the job's plan.
     pub phase: usize,
+    /// What the rig is doing in that phase.
     pub activity: Activity,
 }
 
@@ -105,9 +114,13 @@ pub struct Observation {
 /// The next state, or the end of the job.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Transition {
+    /// Remain in the present state.
     Stay,
+    /// Move to this state.
     Go(State),
+    /// The last phase of the plan is done.
     Finished,
+    /// The job stopped before its end, for this reason.
     Interrupted(Interruption),
 }
 

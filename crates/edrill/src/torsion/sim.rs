@@ -25,6 +25,7 @@ pub struct WallContact {
 /// The cutting model at the tool (see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CuttingLoad {
+    /// The tool face (pilot or reamer), for the face area `A`.
     pub face: ToolFace,
     /// Specific energy SE, Pa (J/m³).
     pub specific_energy: f64,
@@ -65,8 +66,10 @@ impl CuttingLoad {
 pub enum ToolLoad {
     /// A constant kinetic capacity, N·m (a test load; static part from the friction law).
     Friction {
+        /// Kinetic torque capacity `T_c` of the tool contact, N·m.
         kinetic_torque: f64,
     },
+    /// The Detournay-type cutting load (`P = P₀b`, `T = T₀b`, see the module doc).
     Cutting(CuttingLoad),
 }
 
@@ -92,9 +95,11 @@ pub struct RotaryMotor {
 /// How node 0 is driven.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RotaryDrive {
+    /// A rotary motor with its envelope and inertia under a PI speed controller.
     Motor(RotaryMotor),
     /// Node 0 turns at this speed whatever the load, rad/s (an ideal top drive).
     PrescribedSpeed {
+        /// Speed of node 0, rad/s.
         speed: f64,
     },
 }
@@ -155,16 +160,22 @@ impl FeedBackOff {
 pub enum AxialDrive {
     /// The string does not move axially.
     Still,
+    /// The mast drives the string axially under a PI speed controller.
     Mast(Mast),
 }
 
 /// Everything a torsion run needs (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorsionInput {
+    /// The lumped torsional chain: node inertias, springs and dampers.
     pub chain: Chain,
+    /// The wall contact; `None`: no wall friction (a string turning in free space).
     pub wall: Option<WallContact>,
+    /// What the tool resists with: a friction capacity or the cutting model.
     pub tool: ToolLoad,
+    /// How node 0 (the rotary) is driven.
     pub rotary: RotaryDrive,
+    /// How the string moves axially: held still or driven by the mast.
     pub axial: AxialDrive,
     /// Law for every contact (wall and tool).
     pub law: FrictionLaw,
@@ -185,6 +196,7 @@ pub struct TorsionInput {
 /// One output sample.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TorsionSample {
+    /// Simulated time, s.
     pub time_s: f64,
     /// Node 0 speed, rad/s.
     pub rotary_speed_rad_s: f64,
@@ -194,6 +206,7 @@ pub struct TorsionSample {
     pub windup_rad: f64,
     /// Drive torque at node 0, N·m.
     pub rotary_torque_nm: f64,
+    /// Drive power at node 0 `T·ω`, W.
     pub rotary_power_w: f64,
     /// Advance speed, m/s (toward the rig).
     pub advance_m_s: f64,
@@ -212,12 +225,19 @@ pub struct TorsionSample {
 /// Energy integrals over the run, J.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct Energies {
+    /// Work of the rotary drive on node 0, `∫T·ω₀ dt`, J.
     pub rotary_drive: f64,
+    /// Work of the mast on the string, `∫F·v dt`, J.
     pub mast_drive: f64,
+    /// Energy lost to wall friction torque, J.
     pub wall_friction: f64,
+    /// Energy lost to axial wall drag, J.
     pub axial_drag: f64,
+    /// Energy lost in the chain's dampers (torsional and axial), J.
     pub damping: f64,
+    /// Work of the tool's cut and contact, J.
     pub cutting: f64,
+    /// Work against the string's weight along the path, J.
     pub gravity: f64,
     /// Viscous work of the mud on the rotating string.
     pub mud: f64,
@@ -250,14 +270,17 @@ pub struct TorsionRun {
     /// Tool and advance both below 2 % of their references from `time_to_stall_s` to the end,
     /// for at least two output intervals and 5 % of the run.
     pub stalled: bool,
+    /// Time from which the run stays stalled to the end, s (`None`: not stalled at the end).
     pub time_to_stall_s: Option<f64>,
     /// Largest |θ_0 − θ_tool| over the output samples, rad.
     pub max_windup_rad: f64,
     /// Rotary drive energy over the duration, W.
     pub mean_rotary_power_w: f64,
+    /// Energy integrals over the run, for the balance check.
     pub energies: Energies,
     /// Accepted solver steps.
     pub steps: usize,
+    /// Output samples at t = 0 and every `output_interval` up to the duration.
     pub samples: Vec<TorsionSample>,
 }
 

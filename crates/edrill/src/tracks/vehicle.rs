@@ -50,6 +50,7 @@ use std::cell::Cell;
 /// A tracked vehicle, SI.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Vehicle {
+    /// Name of the vehicle (for output and error messages).
     pub name: String,
     /// Mass m, kg.
     pub mass: f64,
@@ -84,15 +85,22 @@ pub struct Vehicle {
 /// A vehicle parameter outside its range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VehicleError {
+    /// A vehicle parameter lies outside its physical range.
     #[error("vehicle `{vehicle}`: {field} = {value} is out of range: expected {expected}")]
     OutOfRange {
+        /// Name of the vehicle.
         vehicle: String,
+        /// Name of the parameter.
         field: &'static str,
+        /// The value given.
         value: f64,
+        /// What it must be, as text.
         expected: &'static str,
     },
+    /// The track contact patch is invalid.
     #[error(transparent)]
     Contact(#[from] super::contact::ContactError),
+    /// The traction motor or gearbox is invalid.
     #[error(transparent)]
     Drive(#[from] super::motor::MotorError),
 }
@@ -130,6 +138,7 @@ impl Vehicle {
         }
     }
 
+    /// Checks the vehicle: the contact patch, the motor and gearbox, and every mass, inertia and dimension in range.
     pub fn validate(&self) -> Result<(), VehicleError> {
         TrackContact::new(self.track.width, self.track.length)?;
         self.motor.validate()?;
@@ -225,17 +234,30 @@ impl Vehicle {
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Command {
     /// Straight at a speed (m/s).
-    Straight { speed: f64 },
+    Straight {
+        /// Ground speed, m/s.
+        speed: f64,
+    },
     /// Counter-rotating tracks at a yaw rate (rad/s, positive to the left).
-    Pivot { yaw_rate: f64 },
+    Pivot {
+        /// Yaw rate, rad/s (positive to the left).
+        yaw_rate: f64,
+    },
     /// A turn of radius `radius` (m, > t/2; positive to the left) at centre speed `speed` (m/s).
-    Turn { radius: f64, speed: f64 },
+    Turn {
+        /// Turn radius of the centre, m (> t/2, positive to the left).
+        radius: f64,
+        /// Ground speed of the centre, m/s.
+        speed: f64,
+    },
 }
 
 /// A manoeuvre to simulate.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Manoeuvre {
+    /// Name of the manoeuvre (for output and error messages).
     pub name: String,
+    /// What the tracks are commanded to do: straight, pivot or turn.
     pub command: Command,
     /// Slope along the vehicle's axis, rad (positive uphill).
     pub slope: f64,
@@ -248,23 +270,38 @@ pub struct Manoeuvre {
 /// Why a manoeuvre could not be simulated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimulationError {
+    /// The vehicle is invalid.
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
+    /// The terrain soil is invalid.
     #[error(transparent)]
     Soil(#[from] super::soil::SoilError),
+    /// The traction motor, gearbox or controller is invalid.
     #[error(transparent)]
     Drive(#[from] super::motor::MotorError),
+    /// A manoeuvre parameter lies outside its range.
     #[error("manoeuvre `{name}`: {field} = {value} is out of range: expected {expected}")]
     Manoeuvre {
+        /// Name of the manoeuvre.
         name: String,
+        /// Name of the parameter.
         field: &'static str,
+        /// The value given.
         value: f64,
+        /// What it must be, as text.
         expected: &'static str,
     },
+    /// No manoeuvre preset of that name (the name asked for).
     #[error("unknown manoeuvre `{0}`; known: accelerate, climb, pivot, turn")]
     UnknownManoeuvre(String),
+    /// The ODE solver failed or the state became non-finite.
     #[error("the ODE solver failed at t = {time} s: {message}")]
-    Solver { time: f64, message: String },
+    Solver {
+        /// Simulated time reached, s.
+        time: f64,
+        /// diffsol's message, or what was not finite.
+        message: String,
+    },
 }
 
 /// Top speed of Table II, 5 km/h, m/s.
@@ -413,21 +450,27 @@ pub struct TrackSample {
     pub heading: f64,
     /// Position east / north, m.
     pub x: f64,
+    /// Position north, m (with `x` east; heading counter-clockwise from `x`).
     pub y: f64,
     /// Sprocket speeds, rad/s.
     pub sprocket_speed_left: f64,
+    /// Right sprocket speed, rad/s.
     pub sprocket_speed_right: f64,
     /// Slips (dimensionless).
     pub slip_left: f64,
+    /// Right track slip (dimensionless).
     pub slip_right: f64,
     /// Tractive efforts X, N.
     pub track_force_left: f64,
+    /// Right track tractive effort, N.
     pub track_force_right: f64,
     /// Motor torques, N·m.
     pub motor_torque_left: f64,
+    /// Right motor torque, N·m.
     pub motor_torque_right: f64,
     /// Motor speeds, rad/s.
     pub motor_speed_left: f64,
+    /// Right motor speed, rad/s.
     pub motor_speed_right: f64,
     /// Electrical power of both motors, W (negative when regenerating).
     pub electrical_power: f64,
@@ -438,7 +481,9 @@ pub struct TrackSample {
 /// Result of one manoeuvre.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Simulation {
+    /// The manoeuvre simulated.
     pub manoeuvre: Manoeuvre,
+    /// Output samples at every `record_every`-th controller sample, and the last one.
     pub samples: Vec<TrackSample>,
     /// Electrical energy drawn by both motors, J.
     pub energy_drawn: f64,
