@@ -197,12 +197,12 @@ pub enum EnvelopeError {
         /// The value given.
         value: f64,
     },
-    /// A grid axis is empty or has `min` ≤ 0 or `min` > `max`.
+    /// A grid axis has no point, `min` ≤ 0, `min` > `max` or an infinite `max`.
     #[error(
         "grid {what}: need 0 < min ≤ max and at least one point, got [{min}, {max}] × {points}"
     )]
     BadGrid {
-        /// Which axis: "advance" or "rotary".
+        /// Which axis: "advance speed" or "rotary speed".
         what: &'static str,
         /// Its lowest value (m/s or rad/s).
         min: f64,
