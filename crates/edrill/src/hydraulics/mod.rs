@@ -121,7 +121,7 @@ pub enum HydraulicsError {
         /// The value given.
         value: f64,
     },
-    /// An input is negative or NaN.
+    /// An input is negative, NaN or infinite.
     #[error("{what} must not be negative, got {value}")]
     Negative {
         /// Name of the offending input.

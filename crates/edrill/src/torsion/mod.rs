@@ -103,7 +103,7 @@ pub enum TorsionError {
     /// A chain or string was asked with `n_d = 0` elements.
     #[error("the number of elements n_d must be at least 1, got 0")]
     NoElements,
-    /// An input that must not be negative is negative or NaN.
+    /// An input that must not be negative is negative, NaN or infinite.
     #[error("{what} must not be negative, got {value}")]
     Negative {
         /// Name of the input.
@@ -111,7 +111,7 @@ pub enum TorsionError {
         /// The value given.
         value: f64,
     },
-    /// An input that must be positive is zero, negative or NaN.
+    /// An input that must be positive is zero, negative, NaN or infinite.
     #[error("{what} must be positive, got {value}")]
     NotPositive {
         /// Name of the input.
