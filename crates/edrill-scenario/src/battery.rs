@@ -81,16 +81,6 @@ impl Default for BatterySpec {
 
 type R<T> = Result<T, ScenarioError>;
 
-fn fraction(src: &Source, n: &Option<Spanned<f64>>, field: &str, default: f64) -> R<f64> {
-    let Some(n) = n else { return Ok(default) };
-    let v = *n.get_ref();
-    if v > 0.0 && v <= 1.0 {
-        Ok(v)
-    } else {
-        Err(src.error(n.span(), field, format!("{v} must lie in (0, 1]")))
-    }
-}
-
 fn c_rate(src: &Source, n: &Option<Spanned<f64>>, field: &str, default: f64) -> R<f64> {
     let Some(n) = n else { return Ok(default) };
     let v = *n.get_ref();
@@ -142,16 +132,14 @@ pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawBattery>>) -> R<Batt
     )?;
     let pack = Pack {
         nominal_energy: nominal,
-        depth_of_discharge: fraction(
-            src,
+        depth_of_discharge: src.fraction(
             &b.depth_of_discharge,
             "battery.depth_of_discharge",
             1.0,
         )?,
-        state_of_health: fraction(src, &b.state_of_health, "battery.state_of_health", 1.0)?,
-        charge_efficiency: fraction(src, &b.charge_efficiency, "battery.charge_efficiency", 1.0)?,
-        discharge_efficiency: fraction(
-            src,
+        state_of_health: src.fraction(&b.state_of_health, "battery.state_of_health", 1.0)?,
+        charge_efficiency: src.fraction(&b.charge_efficiency, "battery.charge_efficiency", 1.0)?,
+        discharge_efficiency: src.fraction(
             &b.discharge_efficiency,
             "battery.discharge_efficiency",
             1.0,

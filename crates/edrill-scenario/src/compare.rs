@@ -37,16 +37,6 @@ pub struct CompareSpec {
 
 type R<T> = Result<T, ScenarioError>;
 
-fn fraction(src: &Source, n: &Option<Spanned<f64>>, field: &str, default: f64) -> R<f64> {
-    let Some(n) = n else { return Ok(default) };
-    let v = *n.get_ref();
-    if v > 0.0 && v <= 1.0 {
-        Ok(v)
-    } else {
-        Err(src.error(n.span(), field, format!("{v} must lie in (0, 1]")))
-    }
-}
-
 fn price(src: &Source, n: &Option<Spanned<f64>>, field: &str, default: f64) -> R<f64> {
     n.as_ref().map_or(Ok(default), |n| {
         src.number(n, field, Sign::NonNegative, None)
@@ -144,8 +134,7 @@ pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawCompare>>) -> R<Comp
             engine
         }
         None => {
-            let e = fraction(
-                src,
+            let e = src.fraction(
                 &c.marginal_efficiency,
                 "compare.marginal_efficiency",
                 match rig.engine.fuel {
@@ -168,21 +157,10 @@ pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawCompare>>) -> R<Comp
         }
     };
     let h = &mut rig.hydraulics;
-    h.pump = fraction(src, &c.pump_efficiency, "compare.pump_efficiency", h.pump)?;
-    h.lines = fraction(
-        src,
-        &c.lines_efficiency,
-        "compare.lines_efficiency",
-        h.lines,
-    )?;
-    h.motor = fraction(
-        src,
-        &c.motor_efficiency,
-        "compare.motor_efficiency",
-        h.motor,
-    )?;
-    h.alternator = fraction(
-        src,
+    h.pump = src.fraction(&c.pump_efficiency, "compare.pump_efficiency", h.pump)?;
+    h.lines = src.fraction(&c.lines_efficiency, "compare.lines_efficiency", h.lines)?;
+    h.motor = src.fraction(&c.motor_efficiency, "compare.motor_efficiency", h.motor)?;
+    h.alternator = src.fraction(
         &c.alternator_efficiency,
         "compare.alternator_efficiency",
         h.alternator,
@@ -202,8 +180,7 @@ pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawCompare>>) -> R<Comp
         "compare.grid_price",
         grid.price_per_joule * 3.6e6,
     )? / 3.6e6;
-    grid.charger_efficiency = fraction(
-        src,
+    grid.charger_efficiency = src.fraction(
         &c.charger_efficiency,
         "compare.charger_efficiency",
         grid.charger_efficiency,

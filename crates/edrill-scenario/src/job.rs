@@ -52,16 +52,6 @@ pub struct JobSpec {
     pub control_step: f64,
 }
 
-fn efficiency(src: &Source, v: &Option<Spanned<f64>>, field: &str, default: f64) -> R<f64> {
-    match v {
-        None => Ok(default),
-        Some(n) => {
-            let e = src.number(n, field, Sign::Positive, Some(1.0))?;
-            Ok(e)
-        }
-    }
-}
-
 /// A site move; with `[tracks]` the undercarriage model gives its speed and power.
 fn site_move(
     src: &Source,
@@ -243,7 +233,7 @@ fn pass(
             kind,
             tool,
             specific_energy,
-            tool_efficiency: efficiency(src, &r.efficiency, &f("efficiency"), 0.35)?,
+            tool_efficiency: src.fraction(&r.efficiency, &f("efficiency"), 0.35)?,
             advance,
             rotary_speed: src.quantity(
                 &r.rotary_speed,
@@ -497,8 +487,7 @@ pub(crate) fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> 
     Ok(JobSpec {
         phases,
         dynamic,
-        traction_efficiency: efficiency(
-            src,
+        traction_efficiency: src.fraction(
             &j.traction_efficiency,
             "job.traction_efficiency",
             0.85,

@@ -119,6 +119,7 @@ pub(crate) fn resolve(
     raw: &RawScenario,
     operation: &crate::OperatingPoint,
     rig: &RigSpec,
+    soil: Option<Soil>,
     base_dir: Option<&Path>,
 ) -> R<Option<PowerSpec>> {
     let (motion, tool_position, tool_force) = (
@@ -136,7 +137,11 @@ pub(crate) fn resolve(
         }
         return Ok(None);
     };
-    let soil = soil(src, raw.soil.as_ref())?;
+    // A tool cuts: without a [soil] this is the located refusal.
+    let soil = match soil {
+        Some(s) => s,
+        None => self::soil(src, None)?,
+    };
     let tool = tool(src, raw_tool, base_dir)?;
     let envelope = envelope_spec(
         src,

@@ -43,7 +43,7 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
     let soil = raw
         .soil
         .as_ref()
-        .map(|_| crate::power::soil(src, raw.soil.as_ref()))
+        .map(|s| crate::power::soil(src, Some(s)))
         .transpose()?;
     let rig = crate::power::rig(src, &raw, rods, fluid_density)?;
     let tracks = raw
@@ -68,7 +68,7 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
     let battery = crate::battery::resolve(src, raw.battery.as_ref())?;
     let compare = crate::compare::resolve(src, raw.compare.as_ref())?;
     let torsion = crate::torsion::resolve(src, raw.torsion.as_ref())?;
-    let power = crate::power::resolve(src, &raw, &operation, &rig, base_dir)?;
+    let power = crate::power::resolve(src, &raw, &operation, &rig, soil.clone(), base_dir)?;
     let ctx = crate::crossing::Ctx::new(fluid_density, &rig.pressure);
     let crossing = crate::crossing::resolve(src, &raw, &bore, rods, &ctx, job.as_ref())?;
     let mut warnings = crossing.warnings.clone();

@@ -138,6 +138,22 @@ impl Source<'_> {
         }
     }
 
+    /// An optional fraction in (0, 1] (an efficiency, a share), `default` when absent.
+    pub fn fraction(
+        &self,
+        n: &Option<Spanned<f64>>,
+        field: &str,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
+        self.number_where(
+            n,
+            field,
+            |v| v > 0.0 && v <= 1.0,
+            "must lie in (0, 1]",
+            default,
+        )
+    }
+
     fn check_sign(
         &self,
         value: f64,

@@ -274,7 +274,7 @@ pub struct TorsionRun {
     pub time_to_stall_s: Option<f64>,
     /// Largest |θ_0 − θ_tool| over the output samples, rad.
     pub max_windup_rad: f64,
-    /// Rotary drive energy over the duration, W.
+    /// Mean rotary drive power over the run (energy ÷ duration), W.
     pub mean_rotary_power_w: f64,
     /// Energy integrals over the run, for the balance check.
     pub energies: Energies,
