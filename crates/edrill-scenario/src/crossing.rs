@@ -694,64 +694,19 @@ fn frac_fluid(
     raw: &Spanned<RawFracFluid>,
     density: f64,
 ) -> R<edrill::hydraulics::Fluid> {
-    use edrill::hydraulics::Rheology;
     let q = raw.get_ref();
-    let f = |k: &str| format!("crossing.frac_out.fluid.{k}");
-    let missing = |k: &str, e: &str| src.error(raw.span(), &f(k), format!("missing: e.g. {e}"));
-    let rheology = match src.choice(&q.rheology, &f("rheology"), &["bingham", "power-law"])? {
-        "bingham" => Rheology::Bingham {
-            plastic_viscosity: src.quantity(
-                q.plastic_viscosity
-                    .as_ref()
-                    .ok_or_else(|| missing("plastic_viscosity", "\"15 cP\""))?,
-                &f("plastic_viscosity"),
-                D::VISCOSITY,
-                "15 cP",
-                Sign::Positive,
-            )?,
-            yield_point: src.quantity(
-                q.yield_point
-                    .as_ref()
-                    .ok_or_else(|| missing("yield_point", "\"10 Pa\""))?,
-                &f("yield_point"),
-                D::PRESSURE,
-                "10 Pa",
-                Sign::NonNegative,
-            )?,
+    let rheology = crate::power::rheology(
+        src,
+        raw.span(),
+        "crossing.frac_out.fluid",
+        crate::power::RheologyKeys {
+            rheology: &q.rheology,
+            plastic_viscosity: &q.plastic_viscosity,
+            yield_point: &q.yield_point,
+            consistency: &q.consistency,
+            flow_index: &q.flow_index,
         },
-        _ => Rheology::PowerLaw {
-            consistency: src
-                .number_where(
-                    &q.consistency,
-                    &f("consistency"),
-                    |v| v > 0.0,
-                    "must be positive (Pa·sⁿ)",
-                    f64::NAN,
-                )
-                .and_then(|v| {
-                    if v.is_nan() {
-                        Err(missing("consistency", "0.5"))
-                    } else {
-                        Ok(v)
-                    }
-                })?,
-            flow_index: src
-                .number_where(
-                    &q.flow_index,
-                    &f("flow_index"),
-                    |v| v > 0.0,
-                    "must be positive",
-                    f64::NAN,
-                )
-                .and_then(|v| {
-                    if v.is_nan() {
-                        Err(missing("flow_index", "0.6"))
-                    } else {
-                        Ok(v)
-                    }
-                })?,
-        },
-    };
+    )?;
     Ok(edrill::hydraulics::Fluid { density, rheology })
 }
 

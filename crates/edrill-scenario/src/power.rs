@@ -362,6 +362,68 @@ fn pump(
     Ok((pump, flow_ratio, pressure))
 }
 
+/// The keys that give a drilling fluid's rheology, wherever the fluid is described.
+pub(crate) struct RheologyKeys<'a> {
+    pub rheology: &'a Spanned<String>,
+    pub plastic_viscosity: &'a Option<Q>,
+    pub yield_point: &'a Option<Q>,
+    pub consistency: &'a Option<Spanned<f64>>,
+    pub flow_index: &'a Option<Spanned<f64>>,
+}
+
+/// `rheology = "bingham"` (PV, YP) or `"power-law"` (K, n), keys under `prefix`.
+pub(crate) fn rheology(
+    src: &Source,
+    table: std::ops::Range<usize>,
+    prefix: &str,
+    k: RheologyKeys<'_>,
+) -> R<Rheology> {
+    let f = |key: &str| format!("{prefix}.{key}");
+    let missing = |key: &str, example: &str| {
+        src.error(
+            table.clone(),
+            &f(key),
+            format!("missing for this rheology, e.g. {example}"),
+        )
+    };
+    let number = |n: &Option<Spanned<f64>>, key: &str, example: &str| {
+        src.number(
+            n.as_ref().ok_or_else(|| missing(key, example))?,
+            &f(key),
+            Sign::Positive,
+            None,
+        )
+    };
+    Ok(
+        match src.choice(k.rheology, &f("rheology"), &["bingham", "power-law"])? {
+            "bingham" => Rheology::Bingham {
+                plastic_viscosity: src.quantity(
+                    k.plastic_viscosity
+                        .as_ref()
+                        .ok_or_else(|| missing("plastic_viscosity", "\"15 cP\""))?,
+                    &f("plastic_viscosity"),
+                    D::VISCOSITY,
+                    "15 cP",
+                    Sign::Positive,
+                )?,
+                yield_point: src.quantity(
+                    k.yield_point
+                        .as_ref()
+                        .ok_or_else(|| missing("yield_point", "\"10 Pa\""))?,
+                    &f("yield_point"),
+                    D::PRESSURE,
+                    "10 Pa",
+                    Sign::NonNegative,
+                )?,
+            },
+            _ => Rheology::PowerLaw {
+                consistency: number(k.consistency, "consistency", "0.5 (Pa·sⁿ)")?,
+                flow_index: number(k.flow_index, "flow_index", "0.6")?,
+            },
+        },
+    )
+}
+
 fn circuit(
     src: &Source,
     raw: &Spanned<RawCircuit>,
@@ -370,57 +432,18 @@ fn circuit(
     density: f64,
 ) -> R<PressureModel> {
     let c = raw.get_ref();
-    let missing = |f: &str, example: &str| {
-        src.error(
-            raw.span(),
-            f,
-            format!("missing for this rheology, e.g. {example}"),
-        )
-    };
-    let rheology = match src.choice(
-        &c.rheology,
-        "pump.circuit.rheology",
-        &["bingham", "power-law"],
-    )? {
-        "bingham" => Rheology::Bingham {
-            plastic_viscosity: src.quantity(
-                c.plastic_viscosity
-                    .as_ref()
-                    .ok_or_else(|| missing("pump.circuit.plastic_viscosity", "\"15 cP\""))?,
-                "pump.circuit.plastic_viscosity",
-                D::VISCOSITY,
-                "15 cP",
-                Sign::Positive,
-            )?,
-            yield_point: src.quantity(
-                c.yield_point
-                    .as_ref()
-                    .ok_or_else(|| missing("pump.circuit.yield_point", "\"10 Pa\""))?,
-                "pump.circuit.yield_point",
-                D::PRESSURE,
-                "10 Pa",
-                Sign::NonNegative,
-            )?,
+    let rheology = rheology(
+        src,
+        raw.span(),
+        "pump.circuit",
+        RheologyKeys {
+            rheology: &c.rheology,
+            plastic_viscosity: &c.plastic_viscosity,
+            yield_point: &c.yield_point,
+            consistency: &c.consistency,
+            flow_index: &c.flow_index,
         },
-        _ => Rheology::PowerLaw {
-            consistency: src.number(
-                c.consistency
-                    .as_ref()
-                    .ok_or_else(|| missing("pump.circuit.consistency", "0.5 (Pa·sⁿ)"))?,
-                "pump.circuit.consistency",
-                Sign::Positive,
-                None,
-            )?,
-            flow_index: src.number(
-                c.flow_index
-                    .as_ref()
-                    .ok_or_else(|| missing("pump.circuit.flow_index", "0.6"))?,
-                "pump.circuit.flow_index",
-                Sign::Positive,
-                None,
-            )?,
-        },
-    };
+    )?;
     let model = PressureModel::Circuit {
         fluid: Fluid { density, rheology },
         circuit: Circuit {
