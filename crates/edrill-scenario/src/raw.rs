@@ -399,6 +399,7 @@ pub(crate) struct RawTorsion {
     pub mud_yield_stress: Option<Q>,
     pub soft_torque: Option<bool>,
     pub feed_back_off: Option<bool>,
+    pub feed_delay: Option<Q>,
 }
 
 // ---- [tracks] ----

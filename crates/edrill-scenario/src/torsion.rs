@@ -25,6 +25,7 @@
 //! mud_yield_stress = "10 Pa"
 //! soft_torque = false           # anti-stall (b): rotary PI tuned to absorb torsional waves
 //! feed_back_off = false         # anti-stall (a): the mast backs off near the torque limit
+//! feed_delay = "0 s"            # the rotary turns off bottom this long before the feed starts
 //! ```
 //! Every key is optional; the defaults are those of `edrill::torsion::ReamingCase::reference`.
 
@@ -63,6 +64,8 @@ pub struct TorsionSpec {
     pub mud: Option<BinghamMud>,
     pub soft_torque: bool,
     pub feed_back_off: Option<FeedBackOff>,
+    /// s.
+    pub feed_delay: f64,
 }
 
 impl Default for TorsionSpec {
@@ -86,6 +89,7 @@ impl Default for TorsionSpec {
             mud: d.mud,
             soft_torque: d.soft_torque,
             feed_back_off: d.feed_back_off,
+            feed_delay: d.feed_delay,
         }
     }
 }
@@ -323,6 +327,14 @@ pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<Tors
             Some(false) => None,
             None => d.feed_back_off,
         },
+        feed_delay: src.quantity_or(
+            &t.feed_delay,
+            "torsion.feed_delay",
+            D::TIME,
+            "10 s",
+            Sign::NonNegative,
+            d.feed_delay,
+        )?,
     })
 }
 
@@ -342,6 +354,7 @@ impl TorsionSpec {
             mud: self.mud,
             soft_torque: self.soft_torque,
             feed_back_off: self.feed_back_off,
+            feed_delay: self.feed_delay,
             ..StringDynamics::reference(self.elements)
         }
     }

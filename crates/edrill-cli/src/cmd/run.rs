@@ -70,6 +70,9 @@ struct Report<'a> {
     final_state_of_charge: Option<f64>,
     lowest_state_of_charge: Option<f64>,
     phases: Vec<PhaseRow>,
+    /// The dynamic string's strokes: how many, how many oscillated, the worst severity.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dynamic_strokes: Option<edrill::mission::DynamicStrokes>,
 }
 
 /// One row of power.csv.
@@ -148,6 +151,7 @@ pub fn run(args: &Args) -> Result<()> {
         final_state_of_charge: r.final_state_of_charge(),
         lowest_state_of_charge: r.lowest_state_of_charge(),
         phases,
+        dynamic_strokes: r.dynamic_strokes,
     };
     if let Some(dir) = &args.out {
         write_outputs(dir, &s.name, &r, &report)?;
@@ -173,6 +177,16 @@ pub fn run(args: &Args) -> Result<()> {
         100.0 * report.final_state_of_charge.unwrap_or(0.0),
         100.0 * report.lowest_state_of_charge.unwrap_or(0.0)
     );
+    if let Some(d) = &report.dynamic_strokes {
+        println!(
+            "  dynamic string: {} strokes, {} in torsional oscillation (stick-slip severity ≥ {}), worst {:.2} with {:.0} m in the hole",
+            d.strokes,
+            d.oscillating,
+            edrill::mission::OSCILLATING_SEVERITY,
+            d.worst_severity,
+            d.worst_at_m
+        );
+    }
     println!();
     println!(
         "  {:<13} {:>9} {:>11} {:>15} {:>14} {:>10} {:>5}",

@@ -33,6 +33,7 @@ fn job(steps: &[(f64, usize, Consumers)]) -> JobResult {
         samples,
         phases: Vec::new(),
         ending: Ending::Finished,
+        dynamic_strokes: None,
     }
 }
 

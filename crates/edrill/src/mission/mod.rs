@@ -215,6 +215,22 @@ impl DynamicStroke {
         &self.run.samples[i.saturating_sub(1).min(self.run.samples.len() - 1)]
     }
 
+    /// Distance the tool has advanced by job time `t`, m: interpolated between the samples, and
+    /// past the run's end at its last advance speed.
+    fn distance_at(&self, t: f64) -> f64 {
+        let local = t - self.start;
+        let s = &self.run.samples;
+        let i = s.partition_point(|x| x.time_s <= local);
+        match (i.checked_sub(1).map(|k| &s[k]), s.get(i)) {
+            (Some(a), Some(b)) if b.time_s > a.time_s => {
+                let w = (local - a.time_s) / (b.time_s - a.time_s);
+                a.advance_distance_m + w * (b.advance_distance_m - a.advance_distance_m)
+            }
+            (Some(a), _) => a.advance_distance_m + a.advance_m_s.max(0.0) * (local - a.time_s),
+            (None, _) => 0.0,
+        }
+    }
+
     /// Why the tool stalled, once it has by job time `t`.
     fn stall(&self, t: f64) -> Option<Interruption> {
         let at = self.run.time_to_stall_s?;
@@ -406,6 +422,38 @@ pub struct JobResult {
     pub phases: Vec<PhaseSummary>,
     /// How the job ended.
     pub ending: Ending,
+    /// What the dynamic string found over its strokes (`None`: the quasi-static string).
+    pub dynamic_strokes: Option<DynamicStrokes>,
+}
+
+/// Stick-slip severity from which a stroke counts as oscillating (the tool's speed swings by
+/// half the rotary's either side).
+pub const OSCILLATING_SEVERITY: f64 = 0.5;
+
+/// The torsional behaviour of a job's dynamic strokes.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct DynamicStrokes {
+    /// Strokes the torsion model integrated.
+    pub strokes: usize,
+    /// Strokes whose stick-slip severity reached [`OSCILLATING_SEVERITY`].
+    pub oscillating: usize,
+    /// Highest stick-slip severity over the strokes ([`crate::torsion::TorsionRun`]).
+    pub worst_severity: f64,
+    /// String in the hole at that stroke, m.
+    pub worst_at_m: f64,
+}
+
+impl DynamicStrokes {
+    fn add(&mut self, severity: f64, string_length: f64) {
+        self.strokes += 1;
+        if severity >= OSCILLATING_SEVERITY {
+            self.oscillating += 1;
+        }
+        if severity > self.worst_severity {
+            self.worst_severity = severity;
+            self.worst_at_m = string_length;
+        }
+    }
 }
 
 impl JobResult {
@@ -516,6 +564,8 @@ pub enum MissionError {
 struct StepResult {
     sample: ProfileStep,
     seen: Observation,
+    /// Distance the tool moved in a stroke step, m (0 otherwise).
+    travel: f64,
 }
 
 /// How far the current activity has got.
@@ -753,9 +803,15 @@ impl Job {
             self.rod_length() - progress.carriage
         };
         let run_left = (progress.tool - target).abs();
-        let travel = (pass.advance * dt).min(stroke_left).min(run_left);
-        let dt = if travel < pass.advance * dt {
-            travel / pass.advance
+        // The dynamic string moves the tool by the distance it simulated (the feed may wait,
+        // lag or back off); the rigid one by the commanded advance.
+        let asked = match dynamic {
+            Some(stroke) => (stroke.distance_at(t + dt) - stroke.distance_at(t)).max(0.0),
+            None => pass.advance * dt,
+        };
+        let travel = asked.min(stroke_left).min(run_left);
+        let dt = if travel < asked {
+            dt * travel / asked
         } else {
             dt
         };
@@ -893,6 +949,7 @@ impl Job {
                 state_of_charge: None,
             },
             seen,
+            travel,
         }
     }
 
@@ -968,6 +1025,7 @@ impl Job {
                 activity_done: progress.timer - dt <= 1e-9,
                 ..Default::default()
             },
+            travel: 0.0,
         }
     }
 
@@ -985,6 +1043,7 @@ impl Job {
         let mut progress = self.enter(&prepared, state, None);
         let mut rods = vec![0usize; plan.len()];
         let mut dynamic: Option<DynamicStroke> = None;
+        let mut strokes: Option<DynamicStrokes> = None;
         let ending = loop {
             let phase_data = &self.phases[state.phase];
             let anchored = !matches!(state.activity, Activity::Tracking);
@@ -994,7 +1053,11 @@ impl Job {
                         (&self.string_model, pass.kind, &dynamic)
                         && progress.tool >= MIN_DYNAMIC_STRING
                     {
-                        dynamic = Some(self.dynamic_stroke(ds, pass, &progress, t)?);
+                        let stroke = self.dynamic_stroke(ds, pass, &progress, t)?;
+                        strokes
+                            .get_or_insert_with(DynamicStrokes::default)
+                            .add(stroke.run.stick_slip_severity, progress.tool);
+                        dynamic = Some(stroke);
                     }
                     self.stroke_step(
                         &prepared,
@@ -1029,7 +1092,7 @@ impl Job {
             // Advance what moved.
             if state.activity == Activity::Stroke {
                 if let Phase::Drilling(pass) = phase_data {
-                    let travel = pass.advance * dt;
+                    let travel = step.travel;
                     let sign = if pass.kind.adds_rods() { 1.0 } else { -1.0 };
                     progress.tool += sign * travel;
                     progress.carriage += sign * travel;
@@ -1088,6 +1151,7 @@ impl Job {
             samples,
             phases,
             ending,
+            dynamic_strokes: strokes,
         })
     }
 
@@ -1109,7 +1173,11 @@ impl Job {
                     drive: what,
                 }))
         };
-        let duration = (progress.carriage / pass.advance).max(self.control_step);
+        // The feed's wait, and a margin for a mast that lags its reference: the stroke ends when
+        // the simulated tool has travelled the stroke (past the run, at its last speed).
+        let duration = 1.1 * (progress.carriage / pass.advance).max(self.control_step)
+            + dynamics.feed_delay
+            + 30.0;
         let case = crate::torsion::ReamingCase {
             path: self.path.clone(),
             string_length: progress.tool,

@@ -61,6 +61,9 @@ pub struct StringDynamics {
     pub soft_torque: bool,
     /// Automatic feed back-off of the mast (anti-stall); `None`: the paper's mast.
     pub feed_back_off: Option<FeedBackOff>,
+    /// Time the rotary turns off bottom before the mast starts to feed, s (a driller's start of
+    /// a stroke); 0: both start together, the paper's run.
+    pub feed_delay: f64,
 }
 
 impl StringDynamics {
@@ -88,6 +91,7 @@ impl StringDynamics {
             mud: Some(BinghamMud::bentonite(0.073, 0.08)),
             soft_torque: false,
             feed_back_off: None,
+            feed_delay: 0.0,
         }
     }
 }
@@ -285,6 +289,7 @@ impl ReamingCase {
                 envelope: self.mast,
                 moving_mass,
                 advance_reference: self.advance,
+                start_time: self.dynamics.feed_delay,
                 ramp_time: 5.0,
                 proportional_gain: 1e5,
                 integral_gain: 2e5,

@@ -113,6 +113,8 @@ pub struct Mast {
     pub moving_mass: f64,
     /// Commanded advance, m/s (positive toward the rig: reaming).
     pub advance_reference: f64,
+    /// Time the feed waits before its ramp starts (the rotary turns off bottom first), s.
+    pub start_time: f64,
     /// s.
     pub ramp_time: f64,
     /// N·s/m.
@@ -274,6 +276,10 @@ pub struct TorsionRun {
     pub time_to_stall_s: Option<f64>,
     /// Largest |θ_0 − θ_tool| over the output samples, rad.
     pub max_windup_rad: f64,
+    /// Stick-slip severity of the tool over the second half of the run,
+    /// `(ω_max − ω_min)/(2 ω̄)` with `ω̄` the mean rotary speed: 0 for steady rotation, about 1 once the tool stops in each
+    /// cycle (stick-slip); 0 for a stalled run or one whose tool does not turn.
+    pub stick_slip_severity: f64,
     /// Mean rotary drive power over the run (energy ÷ duration), W.
     pub mean_rotary_power_w: f64,
     /// Energy integrals over the run, for the balance check.
@@ -408,10 +414,10 @@ pub(super) struct Loads {
 }
 
 fn smooth_ramp(t: f64, ramp: f64) -> f64 {
-    if ramp <= 0.0 || t >= ramp {
-        1.0
-    } else if t <= 0.0 {
+    if t < 0.0 {
         0.0
+    } else if ramp <= 0.0 || t >= ramp {
+        1.0
     } else {
         let x = t / ramp;
         x * x * (3.0 - 2.0 * x)
@@ -453,6 +459,7 @@ fn validate(input: &TorsionInput) -> Result<(), TorsionError> {
     if let AxialDrive::Mast(m) = input.axial {
         check_positive("mast moving mass", m.moving_mass)?;
         check_non_negative("mast ramp time", m.ramp_time)?;
+        check_non_negative("mast start time", m.start_time)?;
         check_non_negative("mast proportional gain", m.proportional_gain)?;
         check_non_negative("mast integral gain", m.integral_gain)?;
         check_positive("mast tracking time", m.tracking_time)?;
@@ -912,7 +919,8 @@ impl<'a> System<'a> {
                     let target = 1.0 - (1.0 + b.max_reverse) * e_t.max(e_w);
                     dy[l.feed()] = (target - feed) / b.time_constant;
                 }
-                let reference = m.advance_reference * smooth_ramp(t, m.ramp_time) * feed;
+                let reference =
+                    m.advance_reference * smooth_ramp(t - m.start_time, m.ramp_time) * feed;
                 let e = reference - v;
                 let command = m.proportional_gain * e + y[l.mast_integral()];
                 let limit = m.envelope.max_effort(v);
@@ -1135,16 +1143,41 @@ fn run_system(system: System<'_>, start: Option<&[f64]>) -> Result<TorsionRun, T
     let max_windup_rad = samples
         .iter()
         .fold(0.0f64, |m, s| m.max(s.windup_rad.abs()));
+    let stick_slip_severity = if time_to_stall_s.is_some() {
+        0.0
+    } else {
+        severity(&samples, 0.5 * t_end)
+    };
     Ok(TorsionRun {
         natural_frequencies_hz,
         stalled: time_to_stall_s.is_some(),
         time_to_stall_s,
         max_windup_rad,
+        stick_slip_severity,
         mean_rotary_power_w: energies.rotary_drive / t_end,
         energies,
         steps,
         samples,
     })
+}
+
+/// `(ω_max − ω_min)/(2 ω̄)` of the tool over the samples from `from` s on, `ω̄` the mean
+/// rotary (surface) speed.
+fn severity(samples: &[TorsionSample], from: f64) -> f64 {
+    let late = samples.iter().filter(|s| s.time_s >= from);
+    let (mut lo, mut hi, mut sum, mut n) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0usize);
+    for s in late {
+        lo = lo.min(s.tool_speed_rad_s);
+        hi = hi.max(s.tool_speed_rad_s);
+        sum += s.rotary_speed_rad_s;
+        n += 1;
+    }
+    let mean = if n > 0 { sum / n as f64 } else { 0.0 };
+    if mean > 0.0 {
+        (hi - lo) / (2.0 * mean)
+    } else {
+        0.0
+    }
 }
 
 /// Reference rotary speed and advance used by the stall criterion.

@@ -67,7 +67,7 @@ fn steady_time(input: &TorsionInput) -> f64 {
         RotaryDrive::PrescribedSpeed { .. } => 0.0,
     };
     let a = match input.axial {
-        AxialDrive::Mast(m) => m.ramp_time,
+        AxialDrive::Mast(m) => m.start_time + m.ramp_time,
         AxialDrive::Still => 0.0,
     };
     r.max(a) + 1.0

@@ -166,6 +166,13 @@ fn stick_slip_cycle_matches_closed_form() {
         let (p, v) = cycle(&run);
         assert_relative_eq!(p, period, max_relative = 0.01);
         assert_relative_eq!(v, peak, max_relative = 0.01);
+        // Severity: the tool's ω from 0 to the peak, the rotary held at Ω: (peak − 0)/(2Ω); 3 %
+        // for the peak caught between output samples.
+        assert_relative_eq!(
+            run.stick_slip_severity,
+            peak / (2.0 * omega),
+            max_relative = 0.03
+        );
         // Spring torque T_s when the tool breaks away, 2T_c − T_s when it sticks again (within
         // 1 % of T_s, 0.15 N·m), and at most T_c + k√(u₀² + (Ω/ω_n)²) in between (1 %).
         let samples = &run.samples[run.samples.len() / 2..];
@@ -239,8 +246,14 @@ fn blockage_stalls_and_normal_reaming_does_not() {
                 s.tool_speed_rad_s
             );
         }
+        assert!(
+            normal.stick_slip_severity < 0.05,
+            "n_d = {n}: {}",
+            normal.stick_slip_severity
+        );
         let blocked = simulate(&ReamingCase::blockage(n).unwrap().input().unwrap()).unwrap();
         assert!(blocked.stalled, "n_d = {n}");
+        assert_eq!(blocked.stick_slip_severity, 0.0);
         let t = blocked.time_to_stall_s.unwrap();
         assert!(t > 5.0 && t < 80.0, "n_d = {n}: stall at {t}");
         // The tool started first: it turned at more than half the reference before stalling.
@@ -485,4 +498,67 @@ fn tabulated_wall_matches_torque_and_drag_at_every_evaluation() {
     );
     assert_relative_eq!(a.windup_rad, b.windup_rad, max_relative = 5e-3);
     assert_relative_eq!(a.mast_force_n, b.mast_force_n, max_relative = 5e-3);
+}
+
+/// The feed starts after the rotary: nothing advances before `feed_delay`, and the steady ream
+/// it reaches is the one without the delay (1e-3: after 90 s of feed the mast's slow mode,
+/// −0.057/s, has decayed to below 1 % of its start).
+#[test]
+fn a_delayed_feed_waits_and_reaches_the_same_steady_ream() {
+    let mut case = ReamingCase::reference(5).unwrap();
+    case.duration = 100.0;
+    case.output_interval = 0.5;
+    let direct = simulate(&case.input().unwrap()).unwrap();
+    case.dynamics.feed_delay = 10.0;
+    case.duration = 110.0;
+    let delayed = simulate(&case.input().unwrap()).unwrap();
+    // The mast's speed loop holds the string at rest (a creep below 0.1 mm).
+    for s in delayed.samples.iter().filter(|s| s.time_s <= 10.0) {
+        assert!(s.advance_distance_m.abs() < 1e-4, "{s:?}");
+    }
+    // Off bottom the tool turns at the reference before the feed starts.
+    let at_start = delayed.samples.iter().find(|s| s.time_s >= 10.0).unwrap();
+    assert_relative_eq!(
+        at_start.tool_speed_rad_s,
+        crate::units::rpm(80.0),
+        max_relative = 0.01
+    );
+    let (a, b) = (
+        delayed.samples.last().unwrap(),
+        direct.samples.last().unwrap(),
+    );
+    assert_relative_eq!(a.rotary_torque_nm, b.rotary_torque_nm, max_relative = 1e-3);
+    assert_relative_eq!(a.mast_force_n, b.mast_force_n, max_relative = 1e-3);
+    assert_relative_eq!(a.tool_speed_rad_s, b.tool_speed_rad_s, max_relative = 1e-3);
+}
+
+/// Anti-stall (a) on the paper's blockage: the feed backs off and the ream goes on at a reduced
+/// advance instead of stalling. At the steady back-off the mast's feed factor obeys its law,
+/// `φ = 1 − (1 + r) e_T` with `e_T = (T/T_max − a_T)/(1 − a_T)` (1e-3), and the time a 3 m rod
+/// takes is the cost.
+#[test]
+fn anti_stall_completes_the_blockage_at_a_reduced_feed() {
+    let mut case = ReamingCase::blockage(5).unwrap();
+    let paper = simulate(&case.input().unwrap()).unwrap();
+    assert!(paper.stalled);
+    let back_off = FeedBackOff::reference();
+    case.dynamics.feed_back_off = Some(back_off);
+    let run = simulate(&case.input().unwrap()).unwrap();
+    assert!(!run.stalled);
+    let end = run.samples.last().unwrap();
+    let reference = crate::units::rpm(80.0);
+    assert_relative_eq!(end.tool_speed_rad_s, reference, max_relative = 0.01);
+    let phi = end.advance_m_s / case.advance;
+    assert!(phi > 0.1 && phi < 0.9, "feed factor {phi}");
+    let limit = case.rotary.max_effort(end.rotary_speed_rad_s);
+    let e_t = (end.rotary_torque_nm / limit - back_off.torque_fraction)
+        / (1.0 - back_off.torque_fraction);
+    assert_relative_eq!(
+        phi,
+        1.0 - (1.0 + back_off.max_reverse) * e_t,
+        max_relative = 1e-3
+    );
+    // The cost: one 3 m rod at the reduced feed against the commanded 0.6 m/min.
+    let (slow, asked) = (3.0 / end.advance_m_s, 3.0 / case.advance);
+    assert!(slow > asked * 1.1, "{slow} s against {asked} s");
 }
