@@ -1,7 +1,8 @@
-//! Real-time factor of the 200 m normal reaming case (60 s simulated) for n_d = 1, 5, 20.
+//! Real-time factor of the 200 m normal reaming case (60 s simulated) for n_d = 1, 5, 20, and of
+//! a whole stroke of the reference job (a 3 m rod at 0.35 m/min, 514 s, n_d = 5).
 //!
-//! Criterion reports the wall time of one 60 s run; the real-time factor is 60 s divided by it
-//! (also printed once per n_d before measuring).
+//! Criterion reports the wall time of one run; the real-time factor is the simulated time
+//! divided by it (also printed once per case before measuring).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use edrill::torsion::{ReamingCase, simulate};
@@ -28,6 +29,26 @@ fn bench(c: &mut Criterion) {
         });
     }
     group.finish();
+
+    let mut stroke = c.benchmark_group("torsion_reference_stroke_514s");
+    stroke.sample_size(10);
+    let mut case = ReamingCase::reference(5).expect("the paper case builds");
+    case.advance = 0.35 / 60.0;
+    case.duration = 3.0 / case.advance;
+    case.output_interval = 1.0;
+    let input = case.input().expect("the stroke builds");
+    let start = Instant::now();
+    let run = simulate(&input).expect("the stroke runs");
+    let wall = start.elapsed().as_secs_f64();
+    eprintln!(
+        "stroke: {} steps, real-time factor ≈ {:.0}",
+        run.steps,
+        input.duration / wall
+    );
+    stroke.bench_function("simulate", |b| {
+        b.iter(|| simulate(black_box(&input)).expect("runs"))
+    });
+    stroke.finish();
 }
 
 criterion_group!(benches, bench);

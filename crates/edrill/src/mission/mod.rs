@@ -529,7 +529,7 @@ pub enum MissionError {
         value: f64,
     },
     /// The torsion model failed on a stroke.
-    #[error("the dynamic string at t = {t:.1} s: {cause}")]
+    #[error("the dynamic string at t = {t:.1} s")]
     Torsion {
         /// Job time of the stroke's start, s.
         t: f64,

@@ -290,8 +290,9 @@ pub struct TorsionRun {
     pub samples: Vec<TorsionSample>,
 }
 
-/// Step budget of one run; a run that needs more is reported as a solver failure.
-pub const MAX_STEPS: usize = 2_000_000;
+/// Step budget of one run; a run that needs more is reported as a solver failure. A stroke of
+/// ten minutes in full stick-slip needs about 2.5 million.
+pub const MAX_STEPS: usize = 6_000_000;
 
 /// Fraction of the reference speeds below which a tool counts as stalled.
 pub const STALL_FRACTION: f64 = 0.02;
