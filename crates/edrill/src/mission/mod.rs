@@ -1017,7 +1017,11 @@ impl Job {
                 ),
             };
             let dt = step.sample.dt;
-            if let Some(src) = source.as_deref_mut() {
+            // A step of no length (a phase of zero distance or duration) is skipped: it draws
+            // nothing. A step whose load meets a limit is not run: the job ends with that limit
+            // before the step's energy is drawn or recorded.
+            let runs = dt > 0.0 && step.seen.stalled.is_none();
+            if let Some(src) = source.as_deref_mut().filter(|_| runs) {
                 step.sample.state_of_charge = src.draw(step.sample.power.total(), dt, anchored);
                 if step.sample.state_of_charge.is_none() {
                     match src.stop() {
@@ -1056,7 +1060,7 @@ impl Job {
                         .clamp(0.0, self.rod_length());
                 }
             }
-            if dt > 0.0 {
+            if runs {
                 samples.push(step.sample);
             }
             t += dt;

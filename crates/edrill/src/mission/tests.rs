@@ -296,6 +296,8 @@ fn pipe_pull_adds_to_the_rig_force_as_it_goes_in() {
         kind: PhaseKind::Pullback,
         specific_energy: 0.0,
         advance: 2.0 / 60.0,
+        // Within the pump's flow limit (4 would ask 211 L/min of a 200 L/min pump).
+        flow_factor: 2.0,
         pipe: Some(pull),
         ..ream(10.0)
     };
@@ -306,6 +308,9 @@ fn pipe_pull_adds_to_the_rig_force_as_it_goes_in() {
     .simulate(None)
     .unwrap();
     let piped = job(vec![Phase::Drilling(pullback)]).simulate(None).unwrap();
+    // Both run (a step over the pump's flow limit would end them before any stroke).
+    assert_eq!(plain.ending, Ending::Finished);
+    assert_eq!(piped.ending, Ending::Finished);
     let j_length = || HddDesign::reference_crossing().path().unwrap().length();
     let last_stroke = |r: &JobResult| {
         *r.samples
@@ -397,4 +402,57 @@ fn the_dynamic_string_reports_the_blockage() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn zero_length_phases_are_skipped_not_read_as_an_empty_battery() {
+    use crate::battery::{Charger, Pack, SocCounter};
+    // A real pack refuses a step of no length; the job must not draw one.
+    let still = SiteMove {
+        distance: 0.0,
+        traction: Traction::Given {
+            speed: 0.8,
+            power: 8000.0,
+        },
+        anchoring_time: 0.0,
+        anchoring_power: 3000.0,
+    };
+    let j = job(vec![
+        Phase::Installation(still.clone()),
+        Phase::ToolChange(0.0),
+        Phase::Drilling(ream(10.0)),
+        Phase::ToolChange(0.0),
+        Phase::Uninstall(still),
+    ]);
+    let pack = Pack::lossless(500.0 * 3.6e6);
+    let mut counter = SocCounter::new(&pack, Charger::NONE, 1.0).unwrap();
+    let r = j.simulate(Some(&mut counter)).unwrap();
+    assert_eq!(r.ending, Ending::Finished);
+    // Only the ream ran; the empty phases have no samples and no summary.
+    assert!(r.samples.iter().all(|s| s.phase == 2 && s.dt > 0.0));
+    assert_eq!(r.phases.len(), 1);
+    assert!(r.final_state_of_charge().unwrap() > 0.5);
+}
+
+#[test]
+fn a_step_over_a_limit_ends_the_job_before_its_energy_is_drawn() {
+    use crate::battery::{Charger, Pack, SocCounter};
+    // 1e6 kWh/m³: the first stroke step needs far more than the rotary gives, and far more
+    // energy than a 200 kWh pack holds. The limit ends the job, not the battery.
+    let j = job(vec![Phase::ToolChange(60.0), Phase::Drilling(ream(1e6))]);
+    let pack = Pack::lossless(200.0 * 3.6e6);
+    let mut counter = SocCounter::new(&pack, Charger::NONE, 1.0).unwrap();
+    let r = j.simulate(Some(&mut counter)).unwrap();
+    match &r.ending {
+        Ending::Interrupted(
+            Interruption::RotaryLimit { .. } | Interruption::CutNotSplit { .. },
+        ) => {}
+        other => panic!("{other:?}"),
+    }
+    // Nothing of the refused step was drawn: only the tool change's 60 s.
+    let drawn = pack.capacity() - counter.stored_energy();
+    assert_relative_eq!(drawn, (1000.0 + 1500.0) * 60.0, max_relative = 1e-9);
+    assert!(r.samples.iter().all(|s| s.activity != Activity::Stroke));
+    // Without a battery the same limit ends it the same way.
+    assert_eq!(j.simulate(None).unwrap().ending, r.ending);
 }
