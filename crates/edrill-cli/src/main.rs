@@ -54,6 +54,9 @@ fn main() -> ExitCode {
     #[cfg(unix)]
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        // Over a file-size limit, a write fails with its error (and the file is left as it was)
+        // instead of the process being killed.
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
     let cli = Cli::parse();
     let result = match cli.command {
@@ -71,6 +74,11 @@ fn main() -> ExitCode {
         Some(Command::Compare(args)) => cmd::compare::run(&args),
         None => cmd::run::run(&cmd::run::Args::default()),
     };
+    // What is still buffered must reach stdout too, or the command fails.
+    let result = result.and_then(|()| {
+        use std::io::Write;
+        Ok(output::stdout().flush()?)
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

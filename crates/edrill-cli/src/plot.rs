@@ -1,7 +1,7 @@
 //! SVG line charts: stacked panels sharing an x axis. Text is laid out with the bundled
 //! DejaVu Sans (assets/, its licence beside it), so no system fonts are needed.
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
@@ -50,11 +50,23 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Stacked panels over a shared x axis, written as SVG.
+/// Stacked panels over a shared x axis, written as an SVG file (whole or not at all).
 pub fn panels(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Result<()> {
+    let svg = panels_svg(title, x_label, panels)?;
+    crate::output::write_file(path, |w| Ok(w.write_all(svg.as_bytes())?))
+}
+
+/// Stacked panels over a shared x axis, as the text of an SVG.
+pub fn panels_svg(title: &str, x_label: &str, panels: &[Panel]) -> Result<String> {
+    let mut svg = String::new();
+    draw_panels(&mut svg, title, x_label, panels)?;
+    Ok(svg)
+}
+
+fn draw_panels(svg: &mut String, title: &str, x_label: &str, panels: &[Panel]) -> Result<()> {
     register_font();
     let height = 60 + 300 * panels.len() as u32;
-    let root = SVGBackend::new(path, (900, height)).into_drawing_area();
+    let root = SVGBackend::with_string(svg, (900, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
     let root = root
         .titled(title, ("sans-serif", 22))
@@ -104,7 +116,6 @@ pub fn panels(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Resu
             .draw()
             .map_err(|e| anyhow!("{e}"))?;
     }
-    root.present()
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    root.present().map_err(|e| anyhow!("{e}"))?;
     Ok(())
 }

@@ -20,6 +20,7 @@ use edrill::units::{Dimension, parse_as};
 use edrill_scenario::BatterySpec;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
@@ -244,32 +245,41 @@ fn season_report(
     })
 }
 
-fn print_charging(c: &ChargingReport) {
+fn print_charging(out: &mut dyn Write, c: &ChargingReport) -> std::io::Result<()> {
     match c.smallest_charger_kw {
         Some(kw) => {
-            print!(
+            write!(
+                out,
                 "  charging plan: the smallest charger with which the days repeat is {kw:.2} kW \
                  ({:.2} kW from the supply; overnight {:.1} h of the {:.1} h night)",
                 c.supply_kw.unwrap_or(0.0),
                 c.night_charging_h.unwrap_or(0.0),
                 c.night_h
-            );
+            )?;
             match c.supply_suffices {
-                Some(true) => print!(", within the site supply"),
-                Some(false) => print!(", MORE than the site supply"),
+                Some(true) => write!(out, ", within the site supply")?,
+                Some(false) => write!(out, ", MORE than the site supply")?,
                 None => {}
             }
-            println!();
+            writeln!(out)?;
             if let Some(l) = c.generator_litres {
-                println!("    from a generator of the [compare] engine: {l:.1} L of fuel a night");
+                writeln!(
+                    out,
+                    "    from a generator of the [compare] engine: {l:.1} L of fuel a night"
+                )?;
             }
         }
-        None => println!("  charging plan: no charger up to the peak load lets the days repeat"),
+        None => writeln!(
+            out,
+            "  charging plan: no charger up to the peak load lets the days repeat"
+        )?,
     }
+    Ok(())
 }
 
-fn print_season(r: &SeasonReport) {
-    println!(
+fn print_season(out: &mut dyn Write, r: &SeasonReport) -> std::io::Result<()> {
+    writeln!(
+        out,
         "  season: {} working days with {} rest day(s) after each ({:.0} calendar days, {:.0} \
          equivalent full cycles): state of health {:.1} %, resistance ×{:.3}",
         r.working_days,
@@ -278,9 +288,10 @@ fn print_season(r: &SeasonReport) {
         r.equivalent_full_cycles,
         r.final_state_of_health * 100.0,
         r.final_resistance_growth
-    );
+    )?;
     match r.end_of_life_day {
-        Some(d) => println!(
+        Some(d) => writeln!(
+            out,
             "    end of life ({:.0} %) on calendar day {d:.0} ({:.1} years){}",
             r.end_of_life * 100.0,
             d / 365.0,
@@ -289,15 +300,20 @@ fn print_season(r: &SeasonReport) {
             } else {
                 ", the season's pattern continued"
             }
-        ),
-        None => println!(
+        )?,
+        None => writeln!(
+            out,
             "    end of life ({:.0} %) not reached within 30 years",
             r.end_of_life * 100.0
-        ),
+        )?,
     }
     if let Some(d) = r.job_fails_on_day {
-        println!("    the aged pack no longer carries the job from working day {d}");
+        writeln!(
+            out,
+            "    the aged pack no longer carries the job from working day {d}"
+        )?;
     }
+    Ok(())
 }
 
 /// Runs the scenario's job, from its full pack `source` when given, else from an unlimited
@@ -354,8 +370,9 @@ fn equivalent_circuit(s: &edrill_scenario::Scenario) -> Result<Option<EcmReport>
     }))
 }
 
-fn print_ecm(e: &EcmReport) {
-    println!(
+fn print_ecm(out: &mut dyn Write, e: &EcmReport) -> std::io::Result<()> {
+    writeln!(
+        out,
         "  equivalent-circuit pack: {:?} {}s{}p, {:.1} kWh nominal, the job {}",
         e.chemistry,
         e.series,
@@ -365,11 +382,12 @@ fn print_ecm(e: &EcmReport) {
             Ending::Finished => "finished".to_string(),
             Ending::Interrupted(why) => format!("was interrupted ({why})"),
         }
-    );
+    )?;
     if let (Some(why), Some(at)) = (&e.pack_limit, e.pack_limit_at_h) {
-        println!("    the pack ended the job at {at:.2} h: {why}");
+        writeln!(out, "    the pack ended the job at {at:.2} h: {why}")?;
     }
-    println!(
+    writeln!(
+        out,
         "    SOC {:.0} % at the end (lowest {:.0} %); cell voltage {:.3}-{:.3} V (pack down to \
          {:.0} V); current up to {:.0} A out, {:.0} A in; cells up to {:.1} °C",
         e.final_soc * 100.0,
@@ -380,18 +398,21 @@ fn print_ecm(e: &EcmReport) {
         e.max_discharge_current_a,
         e.max_charge_current_a,
         e.max_temperature_c
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "    heat in the cells {:.2} kWh ({:.1} % of the energy drawn from the chemistry)",
         e.losses_kwh,
         e.loss_fraction * 100.0
-    );
+    )?;
     if let Some(first) = &e.first_derating {
-        println!(
+        writeln!(
+            out,
             "    derated for {:.2} h, {:.2} kWh not delivered; first: {first}",
             e.derated_h, e.shortfall_kwh
-        );
+        )?;
     }
+    Ok(())
 }
 
 /// A number as a JSON key: "50", "3.5", "10".
@@ -471,21 +492,24 @@ fn hours(cell: Option<f64>) -> String {
 }
 
 /// The tables in the layout of Tables IV and V.
-pub fn print(report: &Report) {
+pub fn print(out: &mut dyn Write, report: &Report) -> std::io::Result<()> {
     let t = &report.table;
     let p = &report.pack;
     match report.mean_load_kw {
-        Some(kw) => println!(
+        Some(kw) => writeln!(
+            out,
             "{} — machine autonomy in hours (h:mm) at a mean load of {kw} kW",
             report.scenario
-        ),
-        None => println!(
+        )?,
+        None => writeln!(
+            out,
             "{} — machine autonomy in hours (h:mm), the job repeated",
             report.scenario
-        ),
+        )?,
     }
     let c_rate = |c: Option<f64>| c.map_or("no limit".to_string(), |c| format!("{c} C"));
-    println!(
+    writeln!(
+        out,
         "  pack: depth of discharge {:.0} %, state of health {:.0} %, efficiency charge {:.0} % / \
          discharge {:.0} %, discharge {}, charge {}",
         p.depth_of_discharge * 100.0,
@@ -494,7 +518,7 @@ pub fn print(report: &Report) {
         p.discharge_efficiency * 100.0,
         c_rate(p.max_discharge_c_rate),
         c_rate(p.max_charge_c_rate)
-    );
+    )?;
     let header: Vec<String> = t
         .charge_powers
         .iter()
@@ -506,17 +530,17 @@ pub fn print(report: &Report) {
             }
         })
         .collect();
-    print!("  {:<10}", "battery");
+    write!(out, "  {:<10}", "battery")?;
     for h in &header {
-        print!("{h:>24}");
+        write!(out, "{h:>24}")?;
     }
-    println!();
+    writeln!(out)?;
     for (energy, row) in t.pack_energies.iter().zip(&t.autonomy) {
-        print!("  {:<10}", format!("{} kWh", key(energy / KWH)));
+        write!(out, "  {:<10}", format!("{} kWh", key(energy / KWH)))?;
         for cell in row {
-            print!("{:>24}", hours(*cell));
+            write!(out, "{:>24}", hours(*cell))?;
         }
-        println!();
+        writeln!(out)?;
     }
     let charge = if report.charger_kw == 0.0 {
         "no floating charge".to_string()
@@ -528,13 +552,15 @@ pub fn print(report: &Report) {
         None => format!("one pass of the job ({:.1} h)", report.job_duration_h),
     };
     match report.smallest_pack_kwh {
-        Some(kwh) => println!(
+        Some(kwh) => writeln!(
+            out,
             "  smallest pack for {job} with {charge}: {} kWh (lowest SOC {:.0} %)",
             key(kwh),
             report.smallest_pack_min_soc.unwrap_or(0.0) * 100.0
-        ),
-        None => println!("  no pack among the sizes carries {job} with {charge}"),
+        )?,
+        None => writeln!(out, "  no pack among the sizes carries {job} with {charge}")?,
     }
+    Ok(())
 }
 
 fn positive_power(text: &str, option: &str) -> Result<f64> {
@@ -547,6 +573,7 @@ fn positive_power(text: &str, option: &str) -> Result<f64> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = super::scenario(args.file.as_deref())?;
     let mean_load = match &args.mean_load {
         Some(text) => {
@@ -577,15 +604,15 @@ pub fn run(args: &Args) -> Result<()> {
                 if args.json {
                     return print_json(&report);
                 }
-                print(&report);
+                print(&mut out, &report)?;
                 if let Some(e) = &report.equivalent_circuit {
-                    print_ecm(e);
+                    print_ecm(&mut out, e)?;
                 }
                 if let Some(c) = &report.charging_plan {
-                    print_charging(c);
+                    print_charging(&mut out, c)?;
                 }
                 if let Some(r) = &report.season {
-                    print_season(r);
+                    print_season(&mut out, r)?;
                 }
                 return Ok(());
             }
@@ -598,11 +625,12 @@ pub fn run(args: &Args) -> Result<()> {
     if args.json {
         return print_json(&report);
     }
-    print(&report);
+    print(&mut out, &report)?;
     if args.mean_load.is_none() {
-        println!(
+        writeln!(
+            out,
             "  (mean load from the scenario's battery.mean_load; --mean-load POWER to change it)"
-        );
+        )?;
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `edrill check FILE`: validation only.
 
 use anyhow::Result;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -10,13 +11,15 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = super::scenario(Some(&args.file))?;
-    println!(
+    writeln!(
+        out,
         "{}: ok — \"{}\", bore {:.2} m, tool at {:.2} m",
         args.file.display(),
         s.name,
         s.bore.path.length(),
         s.operation.tool_position
-    );
+    )?;
     Ok(())
 }

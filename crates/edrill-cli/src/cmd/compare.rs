@@ -7,6 +7,7 @@ use anyhow::{Result, bail};
 use edrill::diesel::{DieselRun, ElectricRun, diesel_run, electric_run};
 use edrill::mission::JobResult;
 use serde::Serialize;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
@@ -133,24 +134,28 @@ fn report(s: &edrill_scenario::Scenario, job: &JobResult) -> Result<Report> {
     })
 }
 
-fn print(r: &Report) {
-    println!(
+fn print(out: &mut dyn Write, r: &Report) -> std::io::Result<()> {
+    writeln!(
+        out,
         "{} — electric rig against a diesel-hydraulic rig on the same job ({:.1} h)",
         r.scenario, r.duration_h
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  {:<22}{:>10}{:>14}{:>14}",
         "phase", "hours", "electric kWh", "diesel L"
-    );
+    )?;
     for p in &r.phases {
-        println!(
+        writeln!(
+            out,
             "  {:<22}{:>10.2}{:>14.1}{:>14.1}",
             p.name, p.duration_h, p.electric_kwh, p.diesel_litres
-        );
+        )?;
     }
     let d = &r.diesel;
     let e = &r.electric;
-    println!(
+    writeln!(
+        out,
         "  diesel:   {:.1} L ({:.1} kg) on a {:.0} kW engine, mean {:.1} kW brake, engine \
          efficiency {:.0} %, {:.1} kg CO₂ ({:.3} kg/L), cost {:.2}",
         d.litres,
@@ -161,14 +166,16 @@ fn print(r: &Report) {
         d.co2_kg,
         d.co2_factor_kg_per_litre,
         d.cost
-    );
+    )?;
     if d.overload_h > 0.0 {
-        println!(
+        writeln!(
+            out,
             "            the job asks more than the engine's rating for {:.2} h",
             d.overload_h
-        );
+        )?;
     }
-    println!(
+    writeln!(
+        out,
         "  electric: {:.1} kWh at the pack, {:.1} kWh from the grid (charger {:.0} %), {:.1} kg \
          CO₂ ({:.3} kg/kWh), cost {:.2}",
         e.job_kwh,
@@ -177,14 +184,17 @@ fn print(r: &Report) {
         e.co2_kg,
         e.grid_co2_kg_per_kwh,
         e.cost
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  saved by the electric rig: {:.1} kg CO₂, {:.2} in cost",
         r.co2_saved_kg, r.cost_saved
-    );
+    )?;
+    Ok(())
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = super::scenario(args.file.as_deref())?;
     let Some(job) = simulate(&s)? else {
         bail!("{}: the comparison needs a [job] section", s.name);
@@ -193,6 +203,6 @@ pub fn run(args: &Args) -> Result<()> {
     if args.json {
         return print_json(&r);
     }
-    print(&r);
+    print(&mut out, &r)?;
     Ok(())
 }

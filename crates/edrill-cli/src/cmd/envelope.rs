@@ -8,6 +8,7 @@ use edrill::rig::Rig;
 use edrill::units::{Dimension, parse_as, to_rpm};
 use plotters::prelude::*;
 use serde::Serialize;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Default)]
@@ -75,6 +76,7 @@ fn quantities(texts: &[String], dim: Dimension, example: &str, what: &str) -> Re
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = super::scenario(args.file.as_deref())?;
     let power = s.power.as_ref().ok_or_else(|| {
         anyhow!(
@@ -155,32 +157,36 @@ pub fn run(args: &Args) -> Result<()> {
     if args.out.json {
         return print_json(&report);
     }
-    println!(
+    writeln!(
+        out,
         "{} — operating envelope: {} (SE {:.1} kWh/m³), tool {:.0} mm",
         s.name,
         report.soil,
         report.specific_energy_kwh_per_m3,
         report.tool_diameter_m * 1e3
-    );
+    )?;
     for c in &report.cases {
-        print!(
+        write!(
+            out,
             "  P = {:.1} kN, L = {:.0} m: {} of {} points feasible",
             c.thrust_n / 1e3,
             c.string_length_m,
             c.feasible_points,
             c.grid_points
-        );
+        )?;
         match (&c.best, c.binding_constraint, c.best_rotary_range_rpm) {
             (Some(b), Some(binding), Some(range)) => {
-                println!(
+                writeln!(
+                    out,
                     "\n    best {:.3} m/min at {:.1} rpm (feasible {:.1}-{:.1} rpm there), bound by {}",
                     b.advance * 60.0,
                     to_rpm(b.rotary_speed),
                     range.0,
                     range.1,
                     binding.label()
-                );
-                println!(
+                )?;
+                writeln!(
+                    out,
                     "    rotary {:.0} N·m (wall {:.0}), mast {:.1} kN, pump {:.0} L/min at {:.1} bar; \
                      electrical {:.1} kW (rotary {:.1}, mast {:.2}, pump {:.1}){}",
                     b.rotary_torque,
@@ -197,12 +203,12 @@ pub fn run(args: &Args) -> Result<()> {
                     } else {
                         ""
                     }
-                );
+                )?;
                 if let Some(p) = b.pressure.annular_at_tool {
-                    println!("    annular pressure at the tool {:.1} bar", p / 1e5);
+                    writeln!(out, "    annular pressure at the tool {:.1} bar", p / 1e5)?;
                 }
             }
-            _ => println!(": no feasible point"),
+            _ => writeln!(out, ": no feasible point")?,
         }
     }
     Ok(())
@@ -297,10 +303,22 @@ fn region(e: &OperatingEnvelope) -> Vec<(f64, f64)> {
     outline
 }
 
+/// The envelopes as an SVG file (whole or not at all).
 fn plot(path: &Path, title: &str, thrusts: &[f64], envelopes: &[OperatingEnvelope]) -> Result<()> {
+    let mut svg = String::new();
+    draw(&mut svg, title, thrusts, envelopes)?;
+    crate::output::write_file(path, |w| Ok(w.write_all(svg.as_bytes())?))
+}
+
+fn draw(
+    svg: &mut String,
+    title: &str,
+    thrusts: &[f64],
+    envelopes: &[OperatingEnvelope],
+) -> Result<()> {
     crate::plot::register_font();
     let height = 60 + 420 * thrusts.len() as u32;
-    let root = SVGBackend::new(path, (1000, height)).into_drawing_area();
+    let root = SVGBackend::with_string(svg, (1000, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
     let root = root
         .titled(&format!("Operating envelope: {title}"), ("sans-serif", 22))
@@ -388,7 +406,6 @@ fn plot(path: &Path, title: &str, thrusts: &[f64], envelopes: &[OperatingEnvelop
             .draw()
             .map_err(|e| anyhow!("{e}"))?;
     }
-    root.present()
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    root.present().map_err(|e| anyhow!("{e}"))?;
     Ok(())
 }

@@ -2,6 +2,7 @@
 
 use anyhow::{Result, bail};
 use edrill_scenario::{EXAMPLES, example};
+use std::io::Write;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -10,15 +11,19 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     match &args.name {
         None => {
-            println!("Examples (print one with `edrill example NAME > job.toml`):");
+            writeln!(
+                out,
+                "Examples (print one with `edrill example NAME > job.toml`):"
+            )?;
             for e in EXAMPLES {
-                println!("  {:<14} {}", e.name, e.summary);
+                writeln!(out, "  {:<14} {}", e.name, e.summary)?;
             }
         }
         Some(name) => match example(name) {
-            Some(e) => print!("{}", e.text),
+            Some(e) => write!(out, "{}", e.text)?,
             None => bail!(
                 "no example called {name:?}; known: {}",
                 EXAMPLES

@@ -6,6 +6,7 @@ use crate::plot::{Panel, Series, panels};
 use anyhow::{Result, anyhow};
 use edrill::fracout::{FracOut, frac_out};
 use serde::Serialize;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
@@ -67,6 +68,7 @@ pub fn warnings(s: &edrill_scenario::Scenario) -> Vec<String> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = match &args.file {
         Some(_) => super::scenario(args.file.as_deref())?,
         None => super::embedded("crossing")?,
@@ -124,16 +126,18 @@ pub fn run(args: &Args) -> Result<()> {
     if args.out.json {
         return print_json(&report);
     }
-    println!(
+    writeln!(
+        out,
         "{} — frac-out (Delft cavity expansion), required factor {:.2}",
         s.name, result.required_safety_factor
-    );
+    )?;
     for n in &report.notes {
-        println!("  note: {n}");
+        writeln!(out, "  note: {n}")?;
     }
     for p in &result.phases {
         match (p.min_safety_factor, p.at_s_m) {
-            (Some(f), Some(at)) => println!(
+            (Some(f), Some(at)) => writeln!(
+                out,
                 "  {:<18} lowest factor {:>7.2} at s = {:>6.1} m{}",
                 p.phase,
                 f,
@@ -143,8 +147,8 @@ pub fn run(args: &Args) -> Result<()> {
                 } else {
                     ""
                 }
-            ),
-            _ => println!("  {:<18} no station where the method applies", p.phase),
+            )?,
+            _ => writeln!(out, "  {:<18} no station where the method applies", p.phase)?,
         }
     }
     if let (Some(f), Some(at), Some(phase)) = (
@@ -152,7 +156,7 @@ pub fn run(args: &Args) -> Result<()> {
         result.min_at_s_m,
         &result.min_phase,
     ) {
-        println!("  lowest: {f:.2} at s = {at:.1} m during the {phase}");
+        writeln!(out, "  lowest: {f:.2} at s = {at:.1} m during the {phase}")?;
     }
     Ok(())
 }

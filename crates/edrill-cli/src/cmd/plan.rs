@@ -5,6 +5,7 @@ use crate::plot::{Panel, Series, panels};
 use anyhow::Result;
 use edrill::bore::plan::{ClearanceCheck, Plan, RodRow, plan};
 use serde::Serialize;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
@@ -43,6 +44,7 @@ fn circle(centre: [f64; 2], diameter: f64) -> Vec<(f64, f64)> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = super::scenario(args.file.as_deref())?;
     let input = s.plan_input();
     let result = plan(&input)?;
@@ -116,14 +118,16 @@ pub fn run(args: &Args) -> Result<()> {
     if args.out.json {
         return print_json(&report);
     }
-    println!(
+    writeln!(
+        out,
         "{} — rod-by-rod plan ({:.2} m rods, tightest bend {:.1} m)",
         s.name, input.rod_length, input.min_bend_radius
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  {:>4} {:>9} {:>9} {:>8} {:>8} {:>10} {:>9} {:>9}",
         "rod", "s [m]", "dist [m]", "depth", "cover", "pitch [%]", "Δ [%]", "max Δ [%]"
-    );
+    )?;
     for RodRow {
         rod,
         s_m,
@@ -137,11 +141,12 @@ pub fn run(args: &Args) -> Result<()> {
         ..
     } in &result.rods
     {
-        println!(
+        writeln!(
+            out,
             "  {rod:>4} {s_m:>9.2} {horizontal_m:>9.2} {depth_m:>8.2} {cover_m:>8.2} \
              {pitch_percent:>10.2} {pitch_change_percent:>9.2} {max_pitch_change_percent:>9.2}{}",
             if *too_tight { "  TOO TIGHT" } else { "" }
-        );
+        )?;
     }
     for ClearanceCheck {
         name,
@@ -151,11 +156,12 @@ pub fn run(args: &Args) -> Result<()> {
         short,
     } in &result.clearances
     {
-        println!(
+        writeln!(
+            out,
             "  {name}: clearance {clearance_m:.2} m at s = {s_m:.1} m (required \
              {required_clearance_m:.2} m){}",
             if *short { "  SHORT" } else { "" }
-        );
+        )?;
     }
     Ok(())
 }

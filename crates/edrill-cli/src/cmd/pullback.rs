@@ -7,6 +7,7 @@ use anyhow::{Result, anyhow};
 use edrill::pipe::{PipeSpec, PullbackCheck, RigPull, Stresses, check_pullback, rig_pull};
 use edrill::pullback::PipeFill;
 use serde::Serialize;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
@@ -44,6 +45,7 @@ struct Report<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = match &args.file {
         Some(_) => super::scenario(args.file.as_deref())?,
         None => super::embedded("crossing")?,
@@ -111,16 +113,20 @@ pub fn run(args: &Args) -> Result<()> {
     if args.out.json {
         return print_json(&report);
     }
-    println!("{} — pullback by ASTM F1962", s.name);
-    println!(
+    writeln!(out, "{} — pullback by ASTM F1962", s.name)?;
+    writeln!(
+        out,
         "  pipe {:.0} mm in a {:.0} mm hole, net buoyancy {:.1} N/m, pull of {:.1} h, bend {:.0} m",
         spec.check.pipe.outer_diameter() * 1e3,
         spec.check.pullback.hole_diameter * 1e3,
         loads.net_buoyancy,
         spec.check.duration / 3600.0,
         spec.check.bend_radius
-    );
-    println!("  point  tension [kN]  hydrokinetic [kN]  pull [kN]  stresses");
+    )?;
+    writeln!(
+        out,
+        "  point  tension [kN]  hydrokinetic [kN]  pull [kN]  stresses"
+    )?;
     for p in &check.points {
         let detail = match p.stresses {
             Stresses::Pe(x) => format!(
@@ -144,7 +150,8 @@ pub fn run(args: &Args) -> Result<()> {
                 x.allowable_von_mises_pa / 1e6
             ),
         };
-        println!(
+        writeln!(
+            out,
             "  {:<5}  {:>12.2}  {:>17.2}  {:>9.2}  {}  {}",
             p.name,
             p.tension_n / 1e3,
@@ -152,9 +159,10 @@ pub fn run(args: &Args) -> Result<()> {
             p.pull_n / 1e3,
             if p.pass { "pass" } else { "FAIL" },
             detail
-        );
+        )?;
     }
-    println!(
+    writeln!(
+        out,
         "  peak pull {:.2} kN at {:.1} m pulled in{}",
         check.peak_pull_n / 1e3,
         check.peak_at_m,
@@ -162,29 +170,32 @@ pub fn run(args: &Args) -> Result<()> {
             "; breakaway link at most {:.1} kN",
             b / 1e3
         ))
-    );
+    )?;
     if let Some(r) = &report.rig {
-        println!(
+        writeln!(
+            out,
             "  rig: {:.1} kN at the mast with the string and reamer, against {:.1} kN: {}",
             r.peak_rig_pull_n / 1e3,
             r.mast_capacity_n / 1e3,
             if r.pass { "pass" } else { "FAIL" }
-        );
+        )?;
     }
     if let Some(b) = &report.ballast {
-        println!(
+        writeln!(
+            out,
             "  ballast (water in the pipe): peak pull {:.2} kN ({})",
             b.peak_pull_n / 1e3,
             if b.lowers_pull { "lower" } else { "not lower" }
-        );
+        )?;
     }
-    println!(
+    writeln!(
+        out,
         "  {}",
         if check.pass {
             "the pipe passes"
         } else {
             "the pipe FAILS"
         }
-    );
+    )?;
     Ok(())
 }

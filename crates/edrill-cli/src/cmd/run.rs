@@ -1,11 +1,12 @@
 //! `edrill run [FILE] [--out DIR] [--json]`: the whole job, its power profile and energy per phase.
 
-use crate::output::{print_json, write_csv};
-use crate::plot::{Panel, Series, panels};
+use crate::output::{FileSet, csv_rows, print_json};
+use crate::plot::{Panel, Series, panels_svg};
 use anyhow::{Context, Result, anyhow};
 use edrill::mission::{Consumers, Ending, JobResult, ProfileStep};
 use edrill::units::to_rpm;
 use serde::Serialize;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Default)]
@@ -107,6 +108,7 @@ fn kebab<T: Serialize>(v: &T) -> String {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = super::scenario(args.file.as_deref())?;
     for w in super::frac_out::warnings(&s) {
         eprintln!("warning: {w}");
@@ -155,31 +157,35 @@ pub fn run(args: &Args) -> Result<()> {
     if args.json {
         return print_json(&report);
     }
-    println!("{} — the whole job", s.name);
+    writeln!(out, "{} — the whole job", s.name)?;
     match &r.ending {
-        Ending::Finished => println!("  finished in {:.2} h", report.duration_h),
+        Ending::Finished => writeln!(out, "  finished in {:.2} h", report.duration_h)?,
         Ending::Interrupted(why) => {
-            println!("  INTERRUPTED after {:.2} h: {why}", report.duration_h)
+            writeln!(out, "  INTERRUPTED after {:.2} h: {why}", report.duration_h)?
         }
     }
-    println!(
+    writeln!(
+        out,
         "  energy {:.1} kWh, mean {:.1} kW, peak {:.1} kW",
         report.energy_kwh, report.mean_power_kw, report.peak_power_kw
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  battery {:.0} kWh with {:.1} kW floating charge while anchored: state of charge {:.0} % at the end, lowest {:.0} %",
         report.battery_kwh,
         report.charger_kw,
         100.0 * report.final_state_of_charge.unwrap_or(0.0),
         100.0 * report.lowest_state_of_charge.unwrap_or(0.0)
-    );
-    println!();
-    println!(
+    )?;
+    writeln!(out)?;
+    writeln!(
+        out,
         "  {:<13} {:>9} {:>11} {:>15} {:>14} {:>10} {:>5}",
         "phase", "time [h]", "energy", "hourly energy", "max hourly", "peak", "rods"
-    );
+    )?;
     for p in &report.phases {
-        println!(
+        writeln!(
+            out,
             "  {:<13} {:>9.2} {:>7.1} kWh {:>11.1} kWh {:>10.1} kWh {:>7.1} kW {:>5}",
             p.name,
             p.duration_h,
@@ -188,12 +194,12 @@ pub fn run(args: &Args) -> Result<()> {
             p.max_hourly_kwh,
             p.peak_power_kw,
             p.rods_handled
-        );
+        )?;
     }
     let c = &report.energy_by_consumer_kwh;
     let total = report.energy_kwh.max(1e-12);
-    println!();
-    println!("  energy by consumer:");
+    writeln!(out)?;
+    writeln!(out, "  energy by consumer:")?;
     for (name, e) in [
         ("rotary", c.rotary),
         ("mast", c.mast),
@@ -202,13 +208,18 @@ pub fn run(args: &Args) -> Result<()> {
         ("auxiliaries", c.auxiliaries),
         ("drive losses", c.drive_losses),
     ] {
-        println!("    {name:<13} {e:>8.1} kWh {:>5.1} %", 100.0 * e / total);
+        writeln!(
+            out,
+            "    {name:<13} {e:>8.1} kWh {:>5.1} %",
+            100.0 * e / total
+        )?;
     }
     if let Some(dir) = &args.out {
-        println!(
+        writeln!(
+            out,
             "\n  wrote power.csv, phases.csv, power.svg, mast.svg into {}",
             dir.display()
-        );
+        )?;
     }
     Ok(())
 }
@@ -240,8 +251,11 @@ fn write_outputs(dir: &Path, name: &str, r: &JobResult, report: &Report) -> Resu
             state_of_charge: s.state_of_charge,
         })
         .collect();
-    write_csv(&dir.join("power.csv"), &rows)?;
-    write_csv(&dir.join("phases.csv"), &report.phases)?;
+    // The four files are written to temporaries, then renamed together: a failure leaves the
+    // folder's previous set.
+    let mut set = FileSet::default();
+    set.add(&dir.join("power.csv"), |w| csv_rows(w, &rows))?;
+    set.add(&dir.join("phases.csv"), |w| csv_rows(w, &report.phases))?;
     // At most ~4000 points a line keeps the SVG small; a rod-handling dip (about a minute) stays visible.
     let stride = (r.samples.len() / 4000).max(1);
     let line = |label: &str, f: &dyn Fn(&ProfileStep) -> f64| Series {
@@ -253,8 +267,7 @@ fn write_outputs(dir: &Path, name: &str, r: &JobResult, report: &Report) -> Resu
             .map(|s| (s.t / 3600.0, f(s)))
             .collect(),
     };
-    panels(
-        &dir.join("power.svg"),
+    let svg = panels_svg(
         &format!("Power: {name}"),
         "time [h]",
         &[
@@ -274,6 +287,7 @@ fn write_outputs(dir: &Path, name: &str, r: &JobResult, report: &Report) -> Resu
             },
         ],
     )?;
+    set.add(&dir.join("power.svg"), |w| Ok(w.write_all(svg.as_bytes())?))?;
     // Figure 16: the mast's sawtooth over the first strokes of the most demanding drilling phase.
     let busiest = r
         .phases
@@ -296,8 +310,7 @@ fn write_outputs(dir: &Path, name: &str, r: &JobResult, report: &Report) -> Resu
                 .map(|s| ((s.t - start) / 60.0, f(s)))
                 .collect()
         };
-        panels(
-            &dir.join("mast.svg"),
+        let svg = panels_svg(
             &format!(
                 "Mast run, first hour of {}: {name}",
                 kebab(&r.phases[i].kind)
@@ -320,6 +333,7 @@ fn write_outputs(dir: &Path, name: &str, r: &JobResult, report: &Report) -> Resu
                 },
             ],
         )?;
+        set.add(&dir.join("mast.svg"), |w| Ok(w.write_all(svg.as_bytes())?))?;
     }
-    Ok(())
+    set.commit()
 }

@@ -6,6 +6,7 @@ use anyhow::Result;
 use edrill::friction::{StationLoad, TorqueDrag, torque_drag};
 use edrill::units::to_rpm;
 use serde::Serialize;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
@@ -39,6 +40,7 @@ struct Report<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = super::scenario(args.file.as_deref())?;
     let input = s.torque_drag_input();
     let geometry = s.string_geometry()?;
@@ -97,11 +99,13 @@ pub fn run(args: &Args) -> Result<()> {
         return print_json(&report);
     }
     let op = &s.operation;
-    println!(
+    writeln!(
+        out,
         "{} — torque & drag ({:?} model)",
         s.name, input.string.model
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  string {:.1} m in the hole, {:?} at {:.2} m/min, {:.0} rpm; tool: {:.1} kN, {:.0} N·m",
         report.string_length_m,
         op.motion,
@@ -109,30 +113,35 @@ pub fn run(args: &Args) -> Result<()> {
         to_rpm(op.rotary_speed),
         op.tool_force / 1e3,
         op.tool_torque
-    );
-    println!("  at the rig:");
-    println!(
+    )?;
+    writeln!(out, "  at the rig:")?;
+    writeln!(
+        out,
         "    axial force   {:>10.2} kN   (tension +; drag {:.2} kN)",
         rig.axial_force / 1e3,
         rig.drag_force / 1e3
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "    torque        {:>10.1} N·m  (wall friction {:.1} N·m)",
         rig.torque, rig.friction_torque
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "    mast power    {:>10.2} kW   (lost to friction W_mf {:.3} kW)",
         report.mast_power_w / 1e3,
         rig.friction_power_mast / 1e3
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "    rotary power  {:>10.2} kW   (lost to friction W_rf {:.3} kW)",
         report.rotary_power_w / 1e3,
         rig.friction_power_rotary / 1e3
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  peak wall normal force {:.1} N/m",
         report.max_normal_force_n_per_m
-    );
+    )?;
     Ok(())
 }

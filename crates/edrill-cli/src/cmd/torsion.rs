@@ -9,6 +9,7 @@ use anyhow::{Result, anyhow};
 use edrill::torsion::{Energies, Stability, TorsionSample, simulate, stability};
 use edrill::units::to_rpm;
 use serde::Serialize;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
@@ -43,6 +44,7 @@ struct Report<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = match &args.file {
         Some(path) => super::scenario(Some(path))?,
         None => {
@@ -117,27 +119,30 @@ pub fn run(args: &Args) -> Result<()> {
     if args.out.json {
         return print_json(&report);
     }
-    println!(
+    writeln!(
+        out,
         "{} — torsional dynamics, n_d = {}, {:.1} m of string",
         s.name, report.elements, report.string_length_m
-    );
+    )?;
     let f: Vec<String> = run
         .natural_frequencies_hz
         .iter()
         .take(5)
         .map(|f| format!("{f:.2}"))
         .collect();
-    println!(
+    writeln!(
+        out,
         "  natural frequencies (fixed at the rotary): {} Hz",
         f.join(", ")
-    );
+    )?;
     match run.time_to_stall_s {
-        Some(t) => println!("  the tool stalls at {t:.1} s"),
-        None => println!("  the tool does not stall"),
+        Some(t) => writeln!(out, "  the tool stalls at {t:.1} s")?,
+        None => writeln!(out, "  the tool does not stall")?,
     }
-    println!("  largest wind-up {:.2} rad", run.max_windup_rad);
+    writeln!(out, "  largest wind-up {:.2} rad", run.max_windup_rad)?;
     match (linear, &linear_error) {
-        (Some(l), _) => println!(
+        (Some(l), _) => writeln!(
+            out,
             "  steady ream {}: least stable mode grows at {:.3} 1/s, {:.2} Hz",
             if l.stable {
                 "linearly stable"
@@ -146,18 +151,20 @@ pub fn run(args: &Args) -> Result<()> {
             },
             l.growth_rate_per_s,
             l.frequency_hz
-        ),
-        (None, Some(e)) => println!("  linear stability not found: {e}"),
+        )?,
+        (None, Some(e)) => writeln!(out, "  linear stability not found: {e}")?,
         (None, None) => {}
     }
-    println!(
+    writeln!(
+        out,
         "  mean rotary power {:.1} kW over {:.0} s ({} solver steps)",
         run.mean_rotary_power_w / 1e3,
         input.duration,
         run.steps
-    );
+    )?;
     if let Some(last) = run.samples.last() {
-        println!(
+        writeln!(
+            out,
             "  at the end: rotary {:.1} rpm, tool {:.1} rpm, torque {:.0} N·m, advance {:.3} m/min, \
              mast {:.1} kN",
             to_rpm(last.rotary_speed_rad_s),
@@ -165,7 +172,7 @@ pub fn run(args: &Args) -> Result<()> {
             last.rotary_torque_nm,
             last.advance_m_s * 60.0,
             last.mast_force_n / 1e3
-        );
+        )?;
     }
     Ok(())
 }

@@ -9,6 +9,7 @@ use edrill::tracks::vehicle::{TOP_SPEED_SPEC, TrackSample};
 use edrill::tracks::{SimulationOptions, simulate};
 use edrill_scenario::tracks::{MANOEUVRES, TracksSpec};
 use serde::Serialize;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
@@ -63,6 +64,7 @@ struct Report<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
     let s = super::scenario(args.file.as_deref())?;
     let spec = s.tracks.clone().unwrap_or_else(TracksSpec::default);
     let manoeuvre = spec.manoeuvre(args.manoeuvre.as_deref())?;
@@ -179,11 +181,13 @@ pub fn run(args: &Args) -> Result<()> {
     if args.out.json {
         return print_json(&report);
     }
-    println!(
+    writeln!(
+        out,
         "{} — tracks: {:.1} t on {} ({})",
         s.name, report.vehicle_mass_t, spec.soil.name, spec.soil.source
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  gradeability {:.1} %, limited by the {} (soil {}, motors {}); stands braked on {}",
         g.max_slope_percent,
         match g.limit {
@@ -193,19 +197,22 @@ pub fn run(args: &Args) -> Result<()> {
         percent(g.soil_limit_percent),
         percent(g.motor_limit_percent),
         percent(g.standing_limit_percent)
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  top speed {:.2} km/h; motor torque for 30 %: {:.1} N·m needed, {:.1} N·m installed",
         report.top_speed_km_h, assessment.torque_needed_for_max_slope, assessment.torque_installed
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  installed motors: 30 % {}, 5 km/h {}, pivot turn {} ({:.1} N·m needed)",
         yes_no(assessment.climbs_max_slope),
         yes_no(assessment.reaches_top_speed),
         yes_no(assessment.pivots),
         assessment.torque_needed_for_pivot
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  {} ({:.1} s, slope {:.1} %): peak {:.2} kW, mean {:.2} kW, {:.4} kWh drawn \
          ({:.4} kWh regenerated), {:.1} m, final {:.2} km/h",
         manoeuvre.name,
@@ -217,29 +224,32 @@ pub fn run(args: &Args) -> Result<()> {
         report.energy_regenerated_kwh,
         report.distance_m,
         report.final_speed_km_h
-    );
+    )?;
     if sim.rolled_back {
-        println!(
+        writeln!(
+            out,
             "  the rig rolled back at {:.1} s: the motors cannot hold it on this slope (run stopped, brakes on)",
             sim.duration
-        );
+        )?;
     }
     if sim.overspeed {
-        println!(
+        writeln!(
+            out,
             "  a motor passed 110 % of its top speed at {:.1} s: the motors cannot brake the rig (run stopped)",
             sim.duration
-        );
+        )?;
     }
     match (&report.transit, &transit_refused) {
-        (Some(t), _) => println!(
+        (Some(t), _) => writeln!(
+            out,
             "  transit {:.0} m up {:.1} % and back: {:.0} s, {:.4} kWh drawn, {:.4} kWh regenerated",
             spec.transit_distance,
             report.transit_slope_percent,
             t.duration,
             t.energy_drawn / 3.6e6,
             t.energy_regenerated / 3.6e6
-        ),
-        (None, Some(why)) => println!("  transit: {why}"),
+        )?,
+        (None, Some(why)) => writeln!(out, "  transit: {why}")?,
         _ => {}
     }
     Ok(())
