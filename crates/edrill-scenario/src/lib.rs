@@ -21,6 +21,7 @@ mod error;
 mod examples;
 mod files;
 pub mod job;
+pub mod limits;
 pub mod power;
 mod raw;
 mod resolve;
@@ -134,12 +135,30 @@ pub fn parse_str(
 /// Read and validate a scenario file.
 pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+    let whole = |message: String| ScenarioError {
         file: name.clone(),
         line: 0,
         column: 0,
         field: String::new(),
-        message: format!("cannot read the file: {e}"),
+        message,
+    };
+    let bytes = limits::read_bounded(path)
+        .map_err(|e| whole(format!("cannot read the file: {e}")))?
+        .map_err(|max| {
+            whole(format!(
+                "the file is larger than {} MiB: a scenario is a short text (data belong in the                  survey or map files it names)",
+                max >> 20
+            ))
+        })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = valid.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        ScenarioError {
+            line,
+            column,
+            ..whole("the file is not UTF-8 text: an invalid byte here".into())
+        }
     })?;
     parse_str(&name, &text, path.parent())
 }

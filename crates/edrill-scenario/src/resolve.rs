@@ -19,6 +19,7 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
         src.choice(p, "rig.preset", &["reference"])?;
     }
     let rods = rods(src, &raw.rods)?;
+    crate::limits::rods(src, raw.rods.get_ref(), &rods)?;
     let fluid_density = src.quantity(
         &raw.fluid.get_ref().density,
         "fluid.density",
@@ -37,7 +38,9 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
         ));
     }
     let bore = bore(src, &raw.bore, base_dir)?;
+    crate::limits::bore(src, &raw.bore, &bore)?;
     let string = string(src, raw.friction.get_ref(), rods, fluid_density)?;
+    crate::limits::sinks(src, &raw, &string)?;
     let rods = string.rods();
     let operation = operation(src, &raw.operation, bore.path.length())?;
     let soil = raw
@@ -67,6 +70,7 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
         .transpose()?;
     let battery = crate::battery::resolve(src, raw.battery.as_ref())?;
     let compare = crate::compare::resolve(src, raw.compare.as_ref())?;
+    crate::limits::torsion(src, raw.torsion.as_ref())?;
     let torsion = crate::torsion::resolve(src, raw.torsion.as_ref())?;
     let power = crate::power::resolve(src, &raw, &operation, &rig, soil.clone(), base_dir)?;
     let ctx = crate::crossing::Ctx::new(fluid_density, &rig.pressure);
@@ -79,9 +83,9 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
             bend.s_start, bend.s_end, bend.radius, rods.min_bend_radius
         ));
     }
-    Ok(Scenario {
-        name: raw.name.into_inner(),
-        description: raw.description,
+    let scenario = Scenario {
+        name: raw.name.get_ref().clone(),
+        description: raw.description.clone(),
         string,
         bore,
         soil,
@@ -95,7 +99,9 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
         torsion,
         crossing,
         warnings,
-    })
+    };
+    crate::limits::scenario(src, &raw, &scenario)?;
+    Ok(scenario)
 }
 
 fn rods(src: &Source, raw: &Spanned<RawRods>) -> R<Rods> {
@@ -462,7 +468,11 @@ fn survey(src: &Source, raw: &Spanned<RawSurvey>, base_dir: Option<&Path>) -> R<
             file: name.clone(),
             line: index + 2,
             column: 0,
-            field: "md".into(),
+            field: match e {
+                edrill::bore::BoreError::InclinationOutOfRange { .. } => "inclination",
+                _ => "md",
+            }
+            .into(),
             message: e.to_string(),
         },
         _ => src.error(raw.span(), "bore.survey", e.to_string()),

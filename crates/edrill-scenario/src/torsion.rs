@@ -5,19 +5,19 @@
 //!
 //! ```toml
 //! [torsion]
-//! elements = 5                  # n_d ≥ 1 lumped elements
+//! elements = 5                  # n_d lumped elements, 1 to 200
 //! reamer_diameter = "200 mm"    # the tool face: a reamer over the pilot hole
 //! pilot_diameter = "80 mm"
 //! tool_inertia = "0.3 kg m2"
-//! damping_ratio = 0.05          # of the lowest mode, ≥ 0
+//! damping_ratio = 0.05          # of the lowest mode, 0 to 10
 //! efficiency = 0.35             # tool efficiency η
 //! k_power = 0.01                # Teale split W_md/W_rd at the nominal point
 //! law = "stribeck"              # coulomb | stribeck | karnopp | lugre
 //! static_ratio = 1.25           # static/kinetic (stribeck, karnopp, lugre)
 //! rotary_inertia = "10 kg m2"   # rotor and gearbox at the output
 //! carriage_mass = "800 kg"
-//! duration = "60 s"
-//! output_interval = "0.05 s"
+//! duration = "60 s"             # at most 1 h
+//! output_interval = "0.05 s"    # at most 10⁶ samples in the duration
 //! axial_compliance = true       # each node also moves axially (n_d E A/L springs)
 //! tool_mass = "60 kg"           # at the tool node of the axial chain
 //! mud = true                    # Couette torque of a Bingham mud on the rotating string
@@ -27,6 +27,7 @@
 //! feed_back_off = false         # anti-stall (a): the mast backs off near the torque limit
 //! ```
 //! Every key is optional; the defaults are those of `edrill::torsion::ReamingCase::reference`.
+//! The bounds and budgets are those of [`crate::limits`].
 
 use crate::error::{ScenarioError, Source};
 use crate::raw::*;

@@ -1,0 +1,221 @@
+//! Hardening (issue 16): each input the mutation fuzz found accepted by `check` and then
+//! panicking, running away or giving NaN is now refused at its field, with the bound.
+
+use edrill_scenario::{ScenarioError, example, parse_str};
+
+/// The embedded example `name` with `from` replaced by `to` (which must occur).
+fn mutated(name: &str, from: &str, to: &str) -> String {
+    let text = example(name).expect("embedded").text;
+    assert!(text.contains(from), "{name} has no {from:?}");
+    text.replacen(from, to, 1)
+}
+
+/// The refusal of the mutated example: located, at `field`, its message containing `message`.
+fn refused(name: &str, from: &str, to: &str, field: &str, message: &str) -> ScenarioError {
+    let text = mutated(name, from, to);
+    let e = parse_str(name, &text, None).expect_err("refused");
+    assert_eq!(e.field, field, "{e}");
+    assert!(e.line > 0, "{e}");
+    assert!(e.message.contains(message), "{e}");
+    e
+}
+
+#[test]
+fn a_damping_ratio_of_1e300_is_refused_with_its_bound() {
+    refused(
+        "reaming-200m",
+        "damping_ratio = 0.05",
+        "damping_ratio = 1e300",
+        "torsion.damping_ratio",
+        "at most 10",
+    );
+}
+
+#[test]
+fn torsion_elements_over_the_budget_are_refused() {
+    refused(
+        "reaming-200m",
+        "elements = 5",
+        "elements = 100000",
+        "torsion.elements",
+        "at most 200",
+    );
+}
+
+#[test]
+fn a_bore_step_of_a_micrometre_is_refused_with_the_stations_it_needs() {
+    let e = refused(
+        "reference",
+        "step = \"1 m\"",
+        "step = \"1e-6 m\"",
+        "bore.step",
+        "torque & drag stations, more than the budget of 200000",
+    );
+    assert!(e.message.contains("raise bore.step"), "{e}");
+}
+
+#[test]
+fn a_rod_of_a_millimetre_is_refused() {
+    refused(
+        "reference",
+        "length = \"3 m\"",
+        "length = \"0.001 m\"",
+        "rods.length",
+        "from 0.5 to 20 m",
+    );
+}
+
+#[test]
+fn a_millisecond_control_step_is_refused_with_the_steps_it_needs() {
+    refused(
+        "reference",
+        "control_step = \"1 s\"",
+        "control_step = \"1e-3 s\"",
+        "job.control_step",
+        "controller steps of 0.001 s, more than the budget",
+    );
+}
+
+#[test]
+fn a_pilot_advance_too_slow_or_too_fast_is_refused() {
+    // Too slow: the job would never end; refused by the job's step budget.
+    refused(
+        "reference",
+        "advance = \"0.9 m/min\"",
+        "advance = \"1e-6 m/min\"",
+        "job.control_step",
+        "more than the budget",
+    );
+    refused(
+        "reference",
+        "advance = \"0.9 m/min\"",
+        "advance = \"1e6 m/min\"",
+        "job.pilot.advance",
+        "at most 60 m/min",
+    );
+    refused(
+        "reaming-200m",
+        "advance = \"0.45 m/min\"",
+        "advance = \"1e6 m/min\"",
+        "operation.advance",
+        "at most 60 m/min",
+    );
+}
+
+#[test]
+fn a_bore_of_1e300_m_is_refused() {
+    refused(
+        "survey",
+        "[170, -10, 2]",
+        "[1e300, -10, 2]",
+        "bore",
+        "longer than the 20000 m",
+    );
+    refused(
+        "sections-3d",
+        "{ straight = \"15 m\" }",
+        "{ straight = \"1e300 m\" }",
+        "bore",
+        "longer than the 20000 m",
+    );
+}
+
+#[test]
+fn a_nanosecond_output_interval_is_refused_with_the_samples_it_needs() {
+    let e = refused(
+        "reaming-200m",
+        "output_interval = \"0.05 s\"",
+        "output_interval = \"1e-9 s\"",
+        "torsion.output_interval",
+        "samples, more than the budget of 1000000",
+    );
+    assert!(e.message.contains("raise torsion.output_interval"), "{e}");
+}
+
+#[test]
+fn a_rod_diameter_of_1e150_mm_is_refused() {
+    refused(
+        "reference",
+        "outer_diameter = \"73 mm\"",
+        "outer_diameter = \"1e150 mm\"",
+        "rods.outer_diameter",
+        "at most 500 mm",
+    );
+}
+
+#[test]
+fn what_torsion_would_refuse_is_refused_by_check() {
+    // "nominal advance must be positive, got 0": a pull in a soil with no advance.
+    refused(
+        "reaming-200m",
+        "advance = \"0.45 m/min\"",
+        "advance = \"0 m/min\"",
+        "operation.advance",
+        "needs an advance above zero",
+    );
+    // "buoyed weight must not be negative": a string that would float is refused at its
+    // field (here the fluid as dense as the rods).
+    refused(
+        "reaming-200m",
+        "density = \"1100 kg/m3\"",
+        "density = \"7850 kg/m3\"",
+        "fluid.density",
+        "the string would float",
+    );
+}
+
+#[test]
+fn an_envelope_string_longer_than_the_bore_is_refused() {
+    // "string length 300 m lies outside the bore path".
+    refused(
+        "reference",
+        "lengths = [\"0 m\", \"200 m\"]",
+        "lengths = [\"0 m\", \"300 m\"]",
+        "envelope.lengths[1]",
+        "beyond the end of the bore",
+    );
+}
+
+#[test]
+fn a_huge_file_is_refused_before_it_is_read_whole() {
+    let zero = std::path::Path::new("/dev/zero");
+    if !zero.exists() {
+        eprintln!("no /dev/zero here: skipped");
+        return;
+    }
+    let e = edrill_scenario::load(zero).expect_err("refused");
+    assert!(e.message.contains("larger than 16 MiB"), "{e}");
+}
+
+#[test]
+fn a_file_with_a_non_utf8_byte_is_refused_at_its_line() {
+    let dir = std::env::temp_dir().join(format!("edrill-utf8-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    let mut bytes = example("reference").unwrap().text.as_bytes().to_vec();
+    let third_line = bytes
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| **b == b'\n')
+        .nth(1)
+        .unwrap()
+        .0;
+    bytes.insert(third_line + 3, 0xff);
+    std::fs::write(&path, bytes).unwrap();
+    let e = edrill_scenario::load(&path).expect_err("refused");
+    assert_eq!((e.line, e.column), (3, 3), "{e}");
+    assert!(e.message.contains("not UTF-8"), "{e}");
+}
+
+#[test]
+fn the_job_step_estimate_is_close_to_the_steps_the_reference_job_takes() {
+    let e = example("reference").unwrap();
+    let s = parse_str(e.name, e.text, None).unwrap();
+    let job = s.job().unwrap();
+    let steps = job.simulate(None).unwrap().samples.len() as f64;
+    let estimate = edrill_scenario::limits::estimated_job_steps(&job);
+    assert!(
+        (estimate - steps).abs() < 0.05 * steps,
+        "estimate {estimate}, steps {steps}"
+    );
+}
