@@ -80,6 +80,37 @@ impl Source<'_> {
         })
     }
 
+    /// A key or a table given twice, named with its table.
+    fn duplicate(&self, span: Range<usize>, text_at: &str) -> ScenarioError {
+        let start = span.start.min(self.text.len());
+        let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
+        let line = self.text[line_start..].lines().next().unwrap_or("").trim();
+        if line.starts_with('[') {
+            let table = line
+                .split('#')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .trim_matches(|c| c == '[' || c == ']')
+                .trim();
+            return self.error(
+                span,
+                table,
+                format!("duplicate table `[{table}]`: each table is given once"),
+            );
+        }
+        let key = text_at.trim_matches('"');
+        let field = match self.table_at(line_start) {
+            Some(t) if !t.is_empty() => format!("{t}.{key}"),
+            _ => key.to_string(),
+        };
+        self.error(
+            span,
+            &field,
+            format!("duplicate key `{key}`: each key is given once in its table"),
+        )
+    }
+
     /// A TOML syntax or shape error, with the field named where it can be.
     pub fn from_toml(&self, e: &toml::de::Error) -> ScenarioError {
         let span = e.span().unwrap_or(0..0);
@@ -90,6 +121,9 @@ impl Source<'_> {
             .and_then(|rest| rest.split('`').next())
             .map(str::to_string);
         let text_at = self.text.get(span.clone()).unwrap_or("").trim();
+        if message.starts_with("duplicate key") {
+            return self.duplicate(span, text_at);
+        }
         let table = if text_at.starts_with('[') {
             Some(
                 text_at
@@ -117,7 +151,17 @@ impl Source<'_> {
                     format!("{t}.{key}")
                 }
             }
-            (None, None) => String::new(),
+            // A bad value before any table: its key, from the line it sits on.
+            (None, None) => {
+                let line_start = self.text[..span.start.min(self.text.len())]
+                    .rfind('\n')
+                    .map_or(0, |i| i + 1);
+                let before = &self.text[line_start..span.start.min(self.text.len())];
+                match before.split_once('=') {
+                    Some((key, _)) if !key.trim().is_empty() => key.trim().to_string(),
+                    _ => String::new(),
+                }
+            }
         };
         let message = if message.starts_with("unknown field") {
             message.replacen("unknown field", "unknown key", 1)

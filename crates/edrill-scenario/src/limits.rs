@@ -362,6 +362,17 @@ fn tool_sizes(src: &Source, raw: &RawScenario, s: &Scenario) -> R<()> {
             (0.0, MAX_ADVANCE),
             ("m/min", 1.0 / 60.0),
         )?;
+        // What the job refuses: a pass that cuts with a tool that does not turn.
+        if pass.specific_energy > 0.0 && (pass.rotary_speed.is_nan() || pass.rotary_speed <= 0.0) {
+            return Err(src.error(
+                r.rotary_speed.span(),
+                &format!("{name}.rotary_speed"),
+                format!(
+                    "{:?}: a pass that cuts needs the tool to turn, a rotary speed above zero",
+                    r.rotary_speed.get_ref().0
+                ),
+            ));
+        }
     }
     Ok(())
 }

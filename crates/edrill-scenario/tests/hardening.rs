@@ -219,3 +219,44 @@ fn the_job_step_estimate_is_close_to_the_steps_the_reference_job_takes() {
         "estimate {estimate}, steps {steps}"
     );
 }
+
+#[test]
+fn a_pass_that_cuts_without_turning_is_refused_by_check() {
+    // Found by the mutation test: "-0 rpm" passed as "zero or positive", then the job refused.
+    for speed in ["0 rpm", "-0 rpm"] {
+        refused(
+            "reference",
+            "rotary_speed = \"100 rpm\"",
+            &format!("rotary_speed = \"{speed}\""),
+            "job.pilot.rotary_speed",
+            "a pass that cuts needs the tool to turn",
+        );
+    }
+}
+
+#[test]
+fn a_duplicate_key_or_table_is_refused_with_its_name() {
+    let e = refused(
+        "reference",
+        "length = \"3 m\"\n",
+        "length = \"3 m\"\nlength = \"3 m\"\n",
+        "rods.length",
+        "duplicate key `length`",
+    );
+    assert!(e.line > 1, "{e}");
+    refused(
+        "reference",
+        "[fluid]\n",
+        "[fluid]\n[fluid]\n",
+        "fluid",
+        "duplicate table `[fluid]`",
+    );
+}
+
+#[test]
+fn a_bad_value_before_any_table_names_its_key() {
+    let text = example("reference").unwrap().text;
+    let first = text.lines().find(|l| l.starts_with("name = ")).unwrap();
+    let e = parse_str("t", &text.replacen(first, "name = true", 1), None).expect_err("refused");
+    assert_eq!(e.field, "name", "{e}");
+}
