@@ -11,6 +11,7 @@
 //! |---|---|---|
 //! | file size | [`MAX_FILE_BYTES`] (16 MiB) | the scenario file |
 //! | bore length | ≤ [`MAX_BORE_LENGTH`] (20 km) | `bore.*` |
+//! | bend radius | ≥ [`MIN_BEND_RADIUS`] (1 m) | `bore.*` |
 //! | torque & drag stations | ≤ [`MAX_STATIONS`] (bore length / step) | `bore.step` |
 //! | rod length | [`ROD_LENGTH`] (0.5 to 20 m) | `rods.length` |
 //! | rod outer diameter | ≤ [`MAX_ROD_DIAMETER`] (0.5 m) | `rods.outer_diameter`, `rods.contact_diameter` |
@@ -38,6 +39,9 @@ pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 pub const MAX_BORE_LENGTH: f64 = 20e3;
 /// Most torque & drag stations along the bore (bore length / `bore.step`).
 pub const MAX_STATIONS: f64 = 200e3;
+/// Tightest bend of the bore, m: no drill rod bends tighter (a 73 mm rod allows about 90 m); a
+/// survey whose stations turn sharply within a few millimetres is a typing error.
+pub const MIN_BEND_RADIUS: f64 = 1.0;
 /// Shortest and longest rod, m.
 pub const ROD_LENGTH: (f64, f64) = (0.5, 20.0);
 /// Largest rod outer (or contact) diameter, m.
@@ -153,6 +157,18 @@ pub(crate) fn bore(src: &Source, raw: &Spanned<RawBore>, bore: &crate::Bore) -> 
             format!(
                 "the bore is {length:.4e} m long, longer than the {MAX_BORE_LENGTH} m edrill \
                  accepts (check the sections' lengths or the survey's measured lengths)"
+            ),
+        ));
+    }
+    if let Some(bend) = bore.path.tight_bends(MIN_BEND_RADIUS).first() {
+        return Err(src.error(
+            raw.span(),
+            "bore",
+            format!(
+                "the bend from {:.6} m to {:.6} m has a radius of {:.3e} m: tighter than the \
+                 {MIN_BEND_RADIUS} m any drill rod allows (check the stations' measured lengths \
+                 and angles, or the arcs' radii)",
+                bend.s_start, bend.s_end, bend.radius
             ),
         ));
     }

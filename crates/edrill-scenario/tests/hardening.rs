@@ -260,3 +260,15 @@ fn a_bad_value_before_any_table_names_its_key() {
     let e = parse_str("t", &text.replacen(first, "name = true", 1), None).expect_err("refused");
     assert_eq!(e.field, "name", "{e}");
 }
+
+#[test]
+fn survey_stations_a_hair_apart_with_the_inclination_reversed_are_refused() {
+    // Once a "radius 0.0 m" warning, then 1.5e14 N/m of normal force.
+    refused(
+        "survey",
+        "[170, -10, 2]",
+        "[150.0000000001, 6, 2]",
+        "bore",
+        "tighter than the 1 m any drill rod allows",
+    );
+}
