@@ -464,3 +464,20 @@ pub(crate) fn read_bounded(path: &std::path::Path) -> std::io::Result<Result<Vec
     }
     Ok(Ok(bytes))
 }
+
+/// A data file a scenario names (a survey, an efficiency map) as text: refused over
+/// [`MAX_FILE_BYTES`] or when not UTF-8, with a message that names the file.
+pub(crate) fn read_text(path: &std::path::Path) -> Result<String, String> {
+    let shown = path.display();
+    let bytes = read_bounded(path)
+        .map_err(|e| format!("cannot read {shown}: {e}"))?
+        .map_err(|max| format!("{shown} is larger than {} MiB", max >> 20))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let line = e.as_bytes()[..e.utf8_error().valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1;
+        format!("{shown} is not UTF-8 text: an invalid byte on line {line}")
+    })
+}

@@ -241,13 +241,8 @@ fn tool(src: &Source, raw: &Spanned<RawTool>, base_dir: Option<&Path>) -> R<Tool
         ToolEfficiency::Constant(v)
     } else if let Some(file) = &t.efficiency_map_file {
         let path = base_dir.unwrap_or(Path::new(".")).join(file.get_ref());
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            src.error(
-                file.span(),
-                "tool.efficiency_map_file",
-                format!("cannot read {}: {e}", path.display()),
-            )
-        })?;
+        let text = crate::limits::read_text(&path)
+            .map_err(|m| src.error(file.span(), "tool.efficiency_map_file", m))?;
         let points = crate::files::efficiency_points(&path.display().to_string(), &text)?;
         let map = EfficiencyMap::fit(&points)
             .map_err(|e| src.error(file.span(), "tool.efficiency_map_file", e.to_string()))?;

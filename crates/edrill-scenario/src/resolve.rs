@@ -418,13 +418,8 @@ fn survey(src: &Source, raw: &Spanned<RawSurvey>, base_dir: Option<&Path>) -> R<
         match (&s.file, &s.stations) {
             (Some(file), None) => {
                 let path = base_dir.unwrap_or(Path::new(".")).join(file.get_ref());
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    src.error(
-                        file.span(),
-                        "bore.survey.file",
-                        format!("cannot read {}: {e}", path.display()),
-                    )
-                })?;
+                let text = crate::limits::read_text(&path)
+                    .map_err(|m| src.error(file.span(), "bore.survey.file", m))?;
                 let name = path.display().to_string();
                 (
                     crate::files::survey(&name, &text)?

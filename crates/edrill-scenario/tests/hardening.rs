@@ -272,3 +272,22 @@ fn survey_stations_a_hair_apart_with_the_inclination_reversed_are_refused() {
         "tighter than the 1 m any drill rod allows",
     );
 }
+
+#[test]
+fn a_survey_file_that_never_ends_is_refused() {
+    if !std::path::Path::new("/dev/zero").exists() {
+        eprintln!("no /dev/zero here: skipped");
+        return;
+    }
+    let text = example("survey").unwrap().text;
+    let start = text.find("\nsurvey = {").unwrap() + 1;
+    let end = start + text[start..].find("] }").unwrap() + 3;
+    let text = format!(
+        "{}survey = {{ file = \"/dev/zero\" }}{}",
+        &text[..start],
+        &text[end..]
+    );
+    let e = parse_str("t", &text, None).expect_err("refused");
+    assert_eq!(e.field, "bore.survey.file", "{e}");
+    assert!(e.message.contains("larger than 16 MiB"), "{e}");
+}
