@@ -2,7 +2,8 @@
 //! embedded examples (a number replaced by 0, −1, 1e300, NaN-like words; a unit by a wrong or
 //! misspelt one; a line deleted or duplicated; a table renamed; the text truncated) must give,
 //! without a panic and within a bounded time, either a located refusal (line > 0, a field) or a
-//! scenario whose torque & drag, and quasi-static job when it has one, hold only finite numbers.
+//! scenario whose torque & drag, torsion run (its first half second, where the scenario is a
+//! ream in a soil) and quasi-static job (when it has one) hold only finite numbers.
 //!
 //! Deterministic (a fixed seed), [`CASES`] cases (`EDRILL_MUTATIONS=N` for more); the counts of each outcome go to stderr
 //! (`cargo test --workspace --test mutations -- --nocapture`).
@@ -16,8 +17,8 @@ use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::{Duration, Instant};
 
-/// Cases run in CI: about 35 s in a debug build on two cores. `EDRILL_MUTATIONS=N` runs N.
-const CASES: u32 = 1200;
+/// Cases run in CI: about 40 s in a debug build on two shared cores. `EDRILL_MUTATIONS=N` runs N.
+const CASES: u32 = 1000;
 /// The longest a case may take (parse, torque & drag, the job).
 const MAX_CASE_TIME: Duration = Duration::from_secs(30);
 
@@ -222,6 +223,35 @@ fn evaluate(name: &str, text: &str) -> Result<Outcome, String> {
     }
     if !finite(&all) {
         return Err("torque & drag gave a non-finite number".into());
+    }
+    // The torsion model, where it applies, over its first half second (its full run is minutes
+    // of solver time for some mutants; the panics it had came at the first evaluations).
+    if let Ok(mut case) = s.torsion_case() {
+        case.duration = case.duration.min(0.5);
+        case.output_interval = case.output_interval.min(case.duration);
+        let run = case
+            .input()
+            .and_then(|input| edrill::torsion::simulate(&input));
+        match run {
+            Err(e) => return Err(format!("check passed, torsion refused: {e}")),
+            Ok(run) => {
+                let mut all = vec![run.max_windup_rad, run.mean_rotary_power_w];
+                for p in &run.samples {
+                    all.extend([
+                        p.time_s,
+                        p.rotary_speed_rad_s,
+                        p.tool_speed_rad_s,
+                        p.windup_rad,
+                        p.rotary_torque_nm,
+                        p.rotary_power_w,
+                        p.mast_force_n,
+                    ]);
+                }
+                if !finite(&all) {
+                    return Err("torsion gave a non-finite number".into());
+                }
+            }
+        }
     }
     let Some(job) = s.job() else {
         return Ok(Outcome::Ran);
