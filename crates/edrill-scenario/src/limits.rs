@@ -17,6 +17,7 @@
 //! | rod outer diameter | ≤ [`MAX_ROD_DIAMETER`] (0.5 m) | `rods.outer_diameter`, `rods.contact_diameter` |
 //! | tool diameter | ≤ [`MAX_TOOL_DIAMETER`] (5 m) | `job.*.diameter`, `torsion.*_diameter`, `tool.*diameter` |
 //! | advance | ≤ [`MAX_ADVANCE`] (60 m/min) | `operation.advance`, `job.*.advance` |
+//! | rotary speed | ≤ [`MAX_ROTARY_SPEED`] (1000 rpm) | `operation.rotary_speed`, `job.*.rotary_speed` |
 //! | job controller steps | ≤ [`MAX_JOB_STEPS`] | `job.control_step`, the advances, the bore |
 //! | torsion elements | 1 to [`MAX_TORSION_ELEMENTS`] | `torsion.elements` |
 //! | torsion damping ratio | 0 to [`MAX_DAMPING_RATIO`] | `torsion.damping_ratio` |
@@ -50,6 +51,8 @@ pub const MAX_ROD_DIAMETER: f64 = 0.5;
 pub const MAX_TOOL_DIAMETER: f64 = 5.0;
 /// Fastest advance of the tool along the bore, m/s (60 m/min).
 pub const MAX_ADVANCE: f64 = 1.0;
+/// Fastest rotary speed, rad/s (1000 rpm; HDD rotaries turn below about 300 rpm).
+pub const MAX_ROTARY_SPEED: f64 = 1000.0 * std::f64::consts::PI / 30.0;
 /// Most controller steps of a job (its duration / `job.control_step`, plus a few per rod).
 pub const MAX_JOB_STEPS: f64 = 2e6;
 /// Most lumped elements n_d of the torsional string.
@@ -264,6 +267,16 @@ pub(crate) fn scenario(src: &Source, raw: &RawScenario, s: &Scenario) -> R<()> {
             ("m/min", 1.0 / 60.0),
         )?;
     }
+    if let Some(q) = &o.rotary_speed {
+        within(
+            src,
+            q,
+            "operation.rotary_speed",
+            s.operation.rotary_speed,
+            (0.0, MAX_ROTARY_SPEED),
+            ("rpm", std::f64::consts::PI / 30.0),
+        )?;
+    }
     // What `edrill torsion` refuses, where it applies (a pull in a soil that cuts).
     if s.operation.motion == Motion::Pull && s.soil.is_some() {
         for (value, q, field, what) in [
@@ -377,6 +390,14 @@ fn tool_sizes(src: &Source, raw: &RawScenario, s: &Scenario) -> R<()> {
             pass.advance,
             (0.0, MAX_ADVANCE),
             ("m/min", 1.0 / 60.0),
+        )?;
+        within(
+            src,
+            &r.rotary_speed,
+            &format!("{name}.rotary_speed"),
+            pass.rotary_speed,
+            (0.0, MAX_ROTARY_SPEED),
+            ("rpm", std::f64::consts::PI / 30.0),
         )?;
         // What the job refuses: a pass that cuts with a tool that does not turn.
         if pass.specific_energy > 0.0 && (pass.rotary_speed.is_nan() || pass.rotary_speed <= 0.0) {

@@ -291,3 +291,22 @@ fn a_survey_file_that_never_ends_is_refused() {
     assert_eq!(e.field, "bore.survey.file", "{e}");
     assert!(e.message.contains("larger than 16 MiB"), "{e}");
 }
+
+#[test]
+fn a_rotary_speed_of_1e20_rpm_is_refused() {
+    // Found by the mutation test: accepted, then the torsion solver never finished.
+    refused(
+        "blockage",
+        "rotary_speed = \"80 rpm\"",
+        "rotary_speed = \"1e20 rpm\"",
+        "operation.rotary_speed",
+        "at most 1000 rpm",
+    );
+    refused(
+        "reference",
+        "rotary_speed = \"100 rpm\"",
+        "rotary_speed = \"1e20 rpm\"",
+        "job.pilot.rotary_speed",
+        "at most 1000 rpm",
+    );
+}

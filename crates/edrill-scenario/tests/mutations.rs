@@ -305,6 +305,9 @@ fn mutated_examples_are_refused_where_they_are_wrong_or_run_finite() {
     let result = runner.run(&strategy, |(example, kind, at, pick)| {
         let e = &EXAMPLES[example];
         let (text, what) = mutate(e.text, kind, at, pick);
+        if std::env::var_os("EDRILL_MUTATIONS_TRACE").is_some() {
+            eprintln!("case {}: {what}", e.name);
+        }
         let t0 = Instant::now();
         let outcome = catch_unwind(AssertUnwindSafe(|| evaluate(e.name, &text)));
         let took = t0.elapsed();
