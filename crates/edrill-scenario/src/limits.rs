@@ -305,6 +305,34 @@ pub(crate) fn scenario(src: &Source, raw: &RawScenario, s: &Scenario) -> R<()> {
             }
         }
     }
+    // With mud damping the string turns in the pilot hole: the hole must be wider than the rods.
+    if s.operation.motion == Motion::Pull && s.soil.is_some() && s.torsion.mud.is_some() {
+        let hole = match s.torsion.face {
+            ToolFace::Reamer { pilot_diameter, .. } => pilot_diameter,
+            ToolFace::Pilot { diameter } => diameter,
+        };
+        let rods = s.string.rods().outer_diameter;
+        if hole.is_nan() || hole <= rods {
+            let given = t.and_then(|t| t.pilot_diameter.as_ref().or(t.reamer_diameter.as_ref()));
+            let (span, field) = match given {
+                Some(q) => (q.span(), "torsion.pilot_diameter"),
+                None => (
+                    raw.rods.get_ref().outer_diameter.span(),
+                    "rods.outer_diameter",
+                ),
+            };
+            return Err(src.error(
+                span,
+                field,
+                format!(
+                    "the torsion model's mud fills the pilot hole around the rods: the hole \
+                     ({:.1} mm) must be wider than the rods ({:.1} mm)",
+                    hole * 1e3,
+                    rods * 1e3
+                ),
+            ));
+        }
+    }
     // What `edrill envelope` refuses: a string longer than the bore.
     if let (Some(e), Some(p)) = (&raw.envelope, &s.power) {
         let length = s.bore.path.length();

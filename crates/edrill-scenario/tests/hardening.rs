@@ -310,3 +310,15 @@ fn a_rotary_speed_of_1e20_rpm_is_refused() {
         "at most 1000 rpm",
     );
 }
+
+#[test]
+fn a_pilot_hole_narrower_than_the_rods_is_refused_when_mud_fills_it() {
+    // Found by the mutation test: "annular gap must be positive" from `edrill torsion`.
+    refused(
+        "reaming-200m",
+        "pilot_diameter = \"80 mm\"",
+        "pilot_diameter = \"1e-300 mm\"",
+        "torsion.pilot_diameter",
+        "must be wider than the rods",
+    );
+}
