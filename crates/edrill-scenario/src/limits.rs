@@ -21,7 +21,7 @@
 //! | job controller steps | ≤ [`MAX_JOB_STEPS`] | `job.control_step`, the advances, the bore |
 //! | torsion elements | 1 to [`MAX_TORSION_ELEMENTS`] | `torsion.elements` |
 //! | torsion damping ratio | 0 to [`MAX_DAMPING_RATIO`] | `torsion.damping_ratio` |
-//! | torsion duration | ≤ [`MAX_TORSION_DURATION`] (1 h) | `torsion.duration` |
+//! | torsion duration | [`TORSION_DURATION`] (0.01 s to 1 h) | `torsion.duration` |
 //! | torsion samples | ≤ [`MAX_TORSION_SAMPLES`] | `torsion.output_interval`, `torsion.duration` |
 
 use crate::error::{ScenarioError, Source};
@@ -59,8 +59,8 @@ pub const MAX_JOB_STEPS: f64 = 2e6;
 pub const MAX_TORSION_ELEMENTS: i64 = 200;
 /// Largest damping ratio of the lowest torsional mode (10: far beyond critical damping).
 pub const MAX_DAMPING_RATIO: f64 = 10.0;
-/// Longest torsion run, s.
-pub const MAX_TORSION_DURATION: f64 = 3600.0;
+/// Shortest and longest torsion run, s.
+pub const TORSION_DURATION: (f64, f64) = (0.01, 3600.0);
 /// Most output samples of a torsion run (`duration / output_interval`).
 pub const MAX_TORSION_SAMPLES: f64 = 1e6;
 
@@ -235,11 +235,14 @@ pub(crate) fn scenario(src: &Source, raw: &RawScenario, s: &Scenario) -> R<()> {
             .unwrap_or(0..0)
     };
     let duration = s.torsion.duration;
-    if duration > MAX_TORSION_DURATION {
+    if !(duration >= TORSION_DURATION.0 && duration <= TORSION_DURATION.1) {
         return Err(src.error(
             t_span(t.and_then(|t| t.duration.as_ref())),
             "torsion.duration",
-            format!("{duration} s: a torsion run lasts at most {MAX_TORSION_DURATION} s"),
+            format!(
+                "{duration} s: a torsion run lasts from {} to {} s",
+                TORSION_DURATION.0, TORSION_DURATION.1
+            ),
         ));
     }
     let samples = duration / s.torsion.output_interval;

@@ -16,7 +16,7 @@
 //! static_ratio = 1.25           # static/kinetic (stribeck, karnopp, lugre)
 //! rotary_inertia = "10 kg m2"   # rotor and gearbox at the output
 //! carriage_mass = "800 kg"
-//! duration = "60 s"             # at most 1 h
+//! duration = "60 s"             # 0.01 s to 1 h
 //! output_interval = "0.05 s"    # at most 10⁶ samples in the duration
 //! axial_compliance = true       # each node also moves axially (n_d E A/L springs)
 //! tool_mass = "60 kg"           # at the tool node of the axial chain

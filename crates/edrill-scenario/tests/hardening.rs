@@ -322,3 +322,15 @@ fn a_pilot_hole_narrower_than_the_rods_is_refused_when_mud_fills_it() {
         "must be wider than the rods",
     );
 }
+
+#[test]
+fn a_torsion_run_of_no_duration_is_refused() {
+    // Found by the mutation test: "1e-300 s" passed check, then the solver failed at t = 0.
+    refused(
+        "reaming-200m",
+        "duration = \"60 s\"",
+        "duration = \"1e-300 s\"",
+        "torsion.duration",
+        "from 0.01 to 3600 s",
+    );
+}
