@@ -53,6 +53,23 @@ pub(crate) fn check_non_negative(what: &'static str, value: f64) -> Result<(), T
     }
 }
 
+/// Largest modal damping ratio of a lumped string (10: far beyond critical damping; a larger one
+/// only makes the system stiffer, not more damped in any useful sense).
+pub const MAX_DAMPING_RATIO: f64 = 10.0;
+
+/// A damping ratio in [0, [`MAX_DAMPING_RATIO`]].
+fn check_damping_ratio(value: f64) -> Result<(), TorsionError> {
+    check_non_negative("damping ratio", value)?;
+    if value > MAX_DAMPING_RATIO {
+        return Err(TorsionError::TooLarge {
+            what: "damping ratio",
+            max: MAX_DAMPING_RATIO,
+            value,
+        });
+    }
+    Ok(())
+}
+
 pub(crate) fn check_positive(what: &'static str, value: f64) -> Result<(), TorsionError> {
     if value > 0.0 && value.is_finite() {
         Ok(())
@@ -79,7 +96,7 @@ impl LumpedString {
         }
         check_positive("string length", self.length)?;
         check_non_negative("tool inertia", self.tool_inertia)?;
-        check_non_negative("damping ratio", self.damping_ratio)?;
+        check_damping_ratio(self.damping_ratio)?;
         let n = self.elements;
         let js = self.string_inertia();
         check_positive("string inertia per length", js)?;
@@ -135,7 +152,7 @@ impl LumpedString {
         }
         check_positive("string length", self.length)?;
         check_non_negative("tool mass", tool_mass)?;
-        check_non_negative("damping ratio", self.damping_ratio)?;
+        check_damping_ratio(self.damping_ratio)?;
         let n = self.elements;
         let ms = self.string_mass();
         check_positive("string mass", ms)?;

@@ -88,7 +88,7 @@ mod stability;
 mod wall_table;
 
 pub use cases::{ReamingCase, StringDynamics};
-pub use chain::{Chain, LumpedString, Lumping, continuous_bar_frequencies};
+pub use chain::{Chain, LumpedString, Lumping, MAX_DAMPING_RATIO, continuous_bar_frequencies};
 pub use mud::BinghamMud;
 pub use quasi::{QuasiStaticInput, QuasiStaticStep, quasi_static};
 pub use sim::{
@@ -116,6 +116,16 @@ pub enum TorsionError {
     NotPositive {
         /// Name of the input.
         what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An input lies above the largest value that makes physical sense.
+    #[error("{what} must be at most {max}, got {value}")]
+    TooLarge {
+        /// Name of the input.
+        what: &'static str,
+        /// The largest value allowed.
+        max: f64,
         /// The value given.
         value: f64,
     },

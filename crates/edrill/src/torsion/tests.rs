@@ -562,3 +562,21 @@ fn anti_stall_completes_the_blockage_at_a_reduced_feed() {
     let (slow, asked) = (3.0 / end.advance_m_s, 3.0 / case.advance);
     assert!(slow > asked * 1.1, "{slow} s against {asked} s");
 }
+
+/// A damping ratio beyond the physical bound is refused by the library itself, not left to
+/// panic in the solver (issue 16: 1e300 once reached `min > max` in the evaluation).
+#[test]
+fn an_absurd_damping_ratio_is_refused_by_the_library() {
+    for zeta in [1e300, MAX_DAMPING_RATIO * 1.01, f64::NAN] {
+        let mut case = ReamingCase::reference(2).unwrap();
+        case.dynamics.damping_ratio = zeta;
+        let e = case
+            .input()
+            .and_then(|i| simulate(&i).map(|_| ()))
+            .unwrap_err();
+        assert!(e.to_string().contains("damping ratio"), "{e}");
+    }
+    let mut case = ReamingCase::reference(2).unwrap();
+    case.dynamics.damping_ratio = MAX_DAMPING_RATIO;
+    assert!(case.input().is_ok());
+}
