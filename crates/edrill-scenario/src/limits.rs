@@ -21,6 +21,7 @@
 //! | job controller steps | ≤ [`MAX_JOB_STEPS`] | `job.control_step`, the advances, the bore |
 //! | torsion elements | 1 to [`MAX_TORSION_ELEMENTS`] | `torsion.elements` |
 //! | torsion damping ratio | 0 to [`MAX_DAMPING_RATIO`] | `torsion.damping_ratio` |
+//! | tool efficiency | ≥ [`MIN_TOOL_EFFICIENCY`] (1 %) | `tool.efficiency`, `torsion.efficiency`, `job.*.efficiency` |
 //! | torsion duration | [`TORSION_DURATION`] (0.01 s to 1 h) | `torsion.duration` |
 //! | torsion samples | ≤ [`MAX_TORSION_SAMPLES`] | `torsion.output_interval`, `torsion.duration` |
 
@@ -59,6 +60,25 @@ pub const MAX_JOB_STEPS: f64 = 2e6;
 pub const MAX_TORSION_ELEMENTS: i64 = 200;
 /// Largest damping ratio of the lowest torsional mode (10: far beyond critical damping).
 pub const MAX_DAMPING_RATIO: f64 = edrill::torsion::MAX_DAMPING_RATIO;
+/// Lowest tool efficiency η_tool: below 1 % the tool would spend over a hundred times the rock's
+/// specific energy, a typing error (the paper's reamer has 0.35).
+pub const MIN_TOOL_EFFICIENCY: f64 = 0.01;
+
+/// A tool efficiency at or above [`MIN_TOOL_EFFICIENCY`] (its upper bound, 1, is the field's own).
+fn tool_efficiency(src: &Source, n: &Option<Spanned<f64>>, field: &str) -> R<()> {
+    match n {
+        Some(e) if *e.get_ref() < MIN_TOOL_EFFICIENCY => Err(src.error(
+            e.span(),
+            field,
+            format!(
+                "{} is below the lowest tool efficiency accepted, {MIN_TOOL_EFFICIENCY}",
+                e.get_ref()
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Shortest and longest torsion run, s.
 pub const TORSION_DURATION: (f64, f64) = (0.01, 3600.0);
 /// Most output samples of a torsion run (`duration / output_interval`).
@@ -197,6 +217,7 @@ pub(crate) fn bore(src: &Source, raw: &Spanned<RawBore>, bore: &crate::Bore) -> 
 pub(crate) fn torsion(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<()> {
     let Some(raw) = raw else { return Ok(()) };
     let t = raw.get_ref();
+    tool_efficiency(src, &t.efficiency, "torsion.efficiency")?;
     if let Some(n) = &t.elements
         && *n.get_ref() > MAX_TORSION_ELEMENTS
     {
@@ -228,6 +249,20 @@ pub(crate) fn torsion(src: &Source, raw: Option<&Spanned<RawTorsion>>) -> R<()> 
 /// What needs the whole scenario: the torsion run's samples, the job's steps, the advances and
 /// tool sizes, and what `edrill torsion` and `edrill envelope` would refuse.
 pub(crate) fn scenario(src: &Source, raw: &RawScenario, s: &Scenario) -> R<()> {
+    if let Some(tool) = &raw.tool {
+        tool_efficiency(src, &tool.get_ref().efficiency, "tool.efficiency")?;
+    }
+    if let Some(job) = &raw.job {
+        let j = job.get_ref();
+        let passes = j.pilot.iter().map(|p| ("job.pilot".to_string(), p));
+        let reams = j.reaming.iter().flatten().enumerate();
+        let passes = passes
+            .chain(reams.map(|(i, p)| (format!("job.reaming[{i}]"), p)))
+            .chain(j.pullback.iter().map(|p| ("job.pullback".to_string(), p)));
+        for (name, p) in passes {
+            tool_efficiency(src, &p.get_ref().efficiency, &format!("{name}.efficiency"))?;
+        }
+    }
     let t = raw.torsion.as_ref().map(|t| t.get_ref());
     let t_span = |q: Option<&Q>| {
         q.map(|q| q.span())

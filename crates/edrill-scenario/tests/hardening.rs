@@ -334,3 +334,23 @@ fn a_torsion_run_of_no_duration_is_refused() {
         "from 0.01 to 3600 s",
     );
 }
+
+#[test]
+fn a_tool_efficiency_of_1e_300_is_refused_with_its_bound() {
+    // Found by the mutation test at 4000 cases: it passed `check`, then the torsion solver
+    // failed ("too many nonlinear solver failures").
+    refused(
+        "reaming-200m",
+        "efficiency = 0.35",
+        "efficiency = 1e-300",
+        "torsion.efficiency",
+        "lowest tool efficiency",
+    );
+    refused(
+        "reference",
+        "efficiency = 0.35",
+        "efficiency = 0.001",
+        "tool.efficiency",
+        "lowest tool efficiency",
+    );
+}
