@@ -63,7 +63,7 @@ string = "dynamic"
 elements = 2
 law = "{law}"
 k_power = {k_power:?}
-duration = "250 s"          # the job runs a 200 s stroke for 1.1 × 200 s + 30 s
+duration = "250 s"          # the job runs a 200 s stroke for 1.1 × 200 s + 30 s (STROKE_TIME_MARGIN)
 output_interval = "1 s"
 "#
     )

@@ -9,8 +9,10 @@
 //! are the soft-string torque & drag ([`crate::friction`]) with the tool at its current position
 //! and the cutting loads ([`crate::cutting`]) at the tool. With [`StringModel::Dynamic`] each
 //! reaming stroke is integrated by the lumped torsional string ([`crate::torsion`], its own
-//! variable-step solver), whose rotary and mast loads and stall replace the rigid string's. The
-//! mast position runs the sawtooth of Figure 16. Pipe pull in the pullback follows ASTM F1962
+//! variable-step solver), whose rotary and mast loads and stall replace the rigid string's, and
+//! whose simulated advance moves the tool (the feed may wait for the rotary, lag or back off);
+//! each stroke starts from rest, as after a rod change. The mast position runs the sawtooth of
+//! Figure 16. Pipe pull in the pullback follows ASTM F1962
 //! ([`crate::pullback`]); the pump's pressure, limits and the drives come from
 //! [`crate::hydraulics`] and [`crate::rig::Rig`].
 //!
@@ -197,6 +199,11 @@ pub enum StringModel {
 /// their strokes use the rigid string, which the torsion model's own tests match within 2 % in
 /// steady state, and avoid the very short solver steps a stiff short string needs.
 pub const MIN_DYNAMIC_STRING: f64 = 50.0;
+
+/// How much longer than the commanded stroke a dynamic stroke's run lasts: this factor on the
+/// commanded time plus these seconds (the mast's speed loop lags by about 0.1 m, 17 s at the
+/// reference ream).
+const STROKE_TIME_MARGIN: (f64, f64) = (1.1, 30.0);
 
 /// One stroke integrated by the torsion model, from its start time.
 struct DynamicStroke {
@@ -1179,9 +1186,10 @@ impl Job {
         };
         // The feed's wait, and a margin for a mast that lags its reference: the stroke ends when
         // the simulated tool has travelled the stroke (past the run, at its last speed).
-        let duration = 1.1 * (progress.carriage / pass.advance).max(self.control_step)
+        let duration = STROKE_TIME_MARGIN.0
+            * (progress.carriage / pass.advance).max(self.control_step)
             + dynamics.feed_delay
-            + 30.0;
+            + STROKE_TIME_MARGIN.1;
         let case = crate::torsion::ReamingCase {
             path: self.path.clone(),
             string_length: progress.tool,

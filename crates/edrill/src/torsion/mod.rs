@@ -57,14 +57,19 @@
 //! share of the string (Reiner–Riwlin, see its module).
 //!
 //! **Anti-stall**, both off by default: the mast's feed back-off ([`FeedBackOff`]) and a soft
-//! torque tuning of the rotary's PI (`ReamingCase::soft_torque`).
+//! torque tuning of the rotary's PI (`ReamingCase::soft_torque`). The feed may also wait
+//! `StringDynamics::feed_delay` for the rotary to turn off bottom (`Mast::start_time`).
+//!
+//! **Stick-slip severity.** Each run reports `(ω_max − ω_min)/(2 ω̄)` of the tool over its
+//! second half, `ω̄` the rotary's mean speed (the usual drilling definition): 0 for steady
+//! rotation, about 1 once the tool stops in each cycle.
 //!
 //! **Wall table.** Within a run the wall contact is tabulated once against thrust and slip
 //! direction (see `wall_table.rs`); the right-hand side then does no torque & drag integration
 //! and no allocation.
 //!
 //! **Integration.** diffsol's BDF (variable order, variable step), dense LU, Jacobian by forward
-//! differences, every friction law continuous. The choice of a smooth law with a stiff solver over
+//! differences (the crate's one driver, `ode.rs`), every friction law continuous. The choice of a smooth law with a stiff solver over
 //! event-driven switching rests on a measurement (test
 //! `smooth_laws_converge_to_the_switching_limit_as_the_band_narrows`): a stuck body escapes
 //! through the band in about `√(2 ω_b J/(k Ω))`, so the stick-slip period converges to the

@@ -30,7 +30,8 @@
 //! command, the paper's fixed-step controllers); the plant is integrated between samples by
 //! diffsol's variable-step BDF (the contact is stiff: the slip stiffness divided by the sprocket
 //! inertia reaches 10⁴ s⁻¹ near standstill), restarted at first order at each sample since the
-//! held input jumps there. The Jacobian is a forward finite difference of the right-hand side.
+//! held input jumps there. The Jacobian is a forward finite difference of the right-hand side
+//! (the crate's one ODE driver, `ode.rs`).
 //!
 //! Left out: lateral track forces and side slip (the paper neglects them at these speeds),
 //! slope across the heading (the slope acts along the vehicle's axis whatever its heading),
