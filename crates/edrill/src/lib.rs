@@ -13,6 +13,7 @@ pub mod bore;
 pub mod cutting;
 pub mod diesel;
 pub mod envelope;
+pub mod explore;
 pub mod fracout;
 pub mod friction;
 pub mod hydraulics;
