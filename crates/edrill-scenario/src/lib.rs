@@ -25,6 +25,7 @@ pub mod limits;
 pub mod power;
 mod raw;
 mod resolve;
+pub mod sweep;
 mod text;
 pub mod torsion;
 pub mod tracks;
