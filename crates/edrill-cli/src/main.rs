@@ -45,6 +45,8 @@ enum Command {
     Plan(cmd::plan::Args),
     /// Product pipe pullback (ASTM F1962): pull at A–D, pipe stresses, rig and ballast.
     Pullback(cmd::pullback::Args),
+    /// The whole job over a sweep's cases (grid, random, Latin hypercube), in parallel, to Parquet.
+    Sweep(cmd::sweep::Args),
     /// Frac-out: the Delft limit pressure of the soil against the annular pressure per phase.
     FracOut(cmd::frac_out::Args),
 }
@@ -72,6 +74,7 @@ fn main() -> ExitCode {
         Some(Command::Pullback(args)) => cmd::pullback::run(&args),
         Some(Command::FracOut(args)) => cmd::frac_out::run(&args),
         Some(Command::Compare(args)) => cmd::compare::run(&args),
+        Some(Command::Sweep(args)) => cmd::sweep::run(&args),
         None => cmd::run::run(&cmd::run::Args::default()),
     };
     // What is still buffered must reach stdout too, or the command fails.

@@ -108,7 +108,7 @@ pub struct Parameter {
     pub path: String,
     /// The unit its numbers are in (`None`: plain numbers, or values that carry their own).
     pub unit: Option<String>,
-    /// Line of the sweep file where it is given.
+    /// Line of the sweep file where its values are given.
     pub line: usize,
     /// What it takes.
     pub levels: Levels,
@@ -309,7 +309,6 @@ impl Parameter {
 fn resolve_parameter(src: &Source, raw: &Spanned<RawParameter>, random: bool) -> R<Parameter> {
     let p = raw.get_ref();
     let path = p.path.get_ref().clone();
-    let line = src.locate(raw.span().start).0;
     let at = |span: std::ops::Range<usize>, key: &str, message: String| {
         src.error(span, &format!("parameter.{key}"), message)
     };
@@ -367,6 +366,8 @@ fn resolve_parameter(src: &Source, raw: &Spanned<RawParameter>, random: bool) ->
             ));
         }
     };
+    // Where the parameter's values are written: a case's refusal points there.
+    let line = src.locate(span.start).0;
     let bad = |e: explore::ExploreError| at(span.clone(), kind, e.to_string());
     let levels = match kind {
         "values" => {

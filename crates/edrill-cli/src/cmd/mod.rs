@@ -9,6 +9,7 @@ pub mod frac_out;
 pub mod plan;
 pub mod pullback;
 pub mod run;
+pub mod sweep;
 pub mod torque_drag;
 pub mod torsion;
 pub mod track;

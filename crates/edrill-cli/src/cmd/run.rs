@@ -3,7 +3,7 @@
 use crate::output::{FileSet, csv_rows, print_json};
 use crate::plot::{Panel, Series, panels_svg};
 use anyhow::{Context, Result, anyhow};
-use edrill::mission::{Consumers, Ending, JobResult, ProfileStep};
+use edrill::mission::{Consumers, Ending, Job, JobResult, ProfileStep};
 use edrill::units::to_rpm;
 use serde::Serialize;
 use std::io::Write;
@@ -110,12 +110,8 @@ fn kebab<T: Serialize>(v: &T) -> String {
         .unwrap_or_default()
 }
 
-pub fn run(args: &Args) -> Result<()> {
-    let mut out = crate::output::stdout();
-    let s = super::scenario(args.file.as_deref())?;
-    for w in super::frac_out::warnings(&s) {
-        eprintln!("warning: {w}");
-    }
+/// The scenario's job, simulated on its battery.
+pub fn simulate(s: &edrill_scenario::Scenario) -> Result<(Job, JobResult)> {
     let job = s.job().ok_or_else(|| {
         anyhow!(
             "{}: the scenario has no [job] section (see `edrill example reference`)",
@@ -124,6 +120,16 @@ pub fn run(args: &Args) -> Result<()> {
     })?;
     let mut pack = s.battery()?;
     let r = job.simulate(Some(&mut pack))?;
+    Ok((job, r))
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let mut out = crate::output::stdout();
+    let s = super::scenario(args.file.as_deref())?;
+    for w in super::frac_out::warnings(&s) {
+        eprintln!("warning: {w}");
+    }
+    let (_, r) = simulate(&s)?;
     let kwh = 1.0 / 3.6e6;
     let phases: Vec<PhaseRow> = r
         .phases

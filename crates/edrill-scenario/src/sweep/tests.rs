@@ -40,7 +40,7 @@ values = ["0.3 m/min", "0.35 m/min", "0.4 m/min"]
 fn a_grid_gives_every_combination_first_parameter_slowest_and_sets_each_path() {
     let s = sweep(GRID).unwrap();
     assert_eq!(s.cases.len(), 6);
-    assert_eq!(s.parameters[0].line, 4);
+    assert_eq!(s.parameters[0].line, 7);
     assert_eq!(s.parameters[1].value_unit().as_deref(), Some("m/min"));
     let expected = [
         (150.0, 0.3),
@@ -115,7 +115,7 @@ values = [0.3, -0.5]
     let e = s.scenario(&s.cases[1]).unwrap_err();
     assert_eq!(
         (e.file.as_str(), e.line, e.field.as_str()),
-        ("sweep.toml", 6, "friction.mu")
+        ("sweep.toml", 8, "friction.mu")
     );
     assert!(
         e.message.contains("case 2") && e.message.contains("friction.mu = -0.5"),
@@ -176,7 +176,7 @@ fn bad_sweep_files_are_refused_at_their_line_and_field() {
         ),
         (
             "scenario = \"reference\"\n[[parameter]]\npath = \"job.reaming[3].advance\"\nvalues = [\"0.3 m/min\"]\n",
-            2,
+            4,
             "job.reaming[3].advance",
             "has 1 element(s)",
         ),

@@ -1,0 +1,590 @@
+//! `edrill sweep SPEC`: the whole job over a sweep's cases, in parallel, as one row per case in
+//! Parquet (or CSV), with the distribution of each result and the inputs that move it most.
+
+use crate::output::{FileSet, stdout};
+use anyhow::{Context, Result, anyhow, bail};
+use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_schema::{DataType, Field, Schema};
+use edrill::explore::{self, JobFigures, PHASE_KINDS};
+use edrill_scenario::sweep::{Case, Cell, Sweep};
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+#[derive(clap::Args)]
+#[command(after_help = "\
+Columns (Parquet or CSV, one row per case): `case` (1-based, in the whole sweep), one column per \
+parameter named by its scenario path (a number in the parameter's unit, or the value as text), \
+then duration_h, energy_kwh, mean_power_kw, peak_power_kw, lowest_soc and final_soc (0-1), \
+status (finished | interrupted), reason (rotary-limit, battery-empty, ...), reason_message, \
+rotary_use, mast_use and pump_use (the largest load over limit in the strokes), binding_limit, \
+and the energy per kind of phase (installation_kwh, pilot_bore_kwh, tool_change_kwh, \
+reaming_kwh, pullback_kwh, uninstall_kwh). Each Parquet field carries its unit in its metadata \
+(`unit`), and the file the sweep's name, sampling, seed, shard and number of cases.
+
+Shards: `--shard i/n` runs the cases i, i+n, i+2n, ... (1-based), the same in every run; without \
+it, JOB_COMPLETION_INDEX (Kubernetes Indexed Job, 0-based) or SLURM_ARRAY_TASK_ID (minus \
+SLURM_ARRAY_TASK_MIN) give i, and `--shards n` or SLURM_ARRAY_TASK_COUNT give n. Each shard \
+writes DIR/sweep-IIII-of-NNNN.parquet; together they are the unsharded run, row for row.")]
+pub struct Args {
+    /// Sweep file (TOML): `scenario`, `sampling`, `cases`, `seed` and `[[parameter]]` tables.
+    pub spec: PathBuf,
+    /// Write this shard's rows into this folder (sweep-IIII-of-NNNN.parquet, or .csv).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Write CSV instead of Parquet.
+    #[arg(long)]
+    pub csv: bool,
+    /// Run one shard of the cases: `i/n`, 1 ≤ i ≤ n.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Number of shards, with the shard's index from the environment (Kubernetes, SLURM).
+    #[arg(long, value_name = "N")]
+    pub shards: Option<usize>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Which shard this run is: (i, n), 1-based.
+fn shard(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<(usize, usize)> {
+    let count = |what: &str, v: &str| -> Result<usize> {
+        v.trim()
+            .parse::<usize>()
+            .map_err(|_| anyhow!("{what} = {v:?}: expected a whole number"))
+    };
+    if let Some(s) = &args.shard {
+        if args.shards.is_some() {
+            bail!("--shard i/n and --shards n: give one");
+        }
+        let (i, n) = s
+            .split_once('/')
+            .ok_or_else(|| anyhow!("--shard {s:?}: expected i/n, e.g. 2/8"))?;
+        let (i, n) = (count("--shard i", i)?, count("--shard n", n)?);
+        if !(1..=n).contains(&i) {
+            bail!("--shard {s}: expected 1 ≤ i ≤ n");
+        }
+        return Ok((i, n));
+    }
+    let index = match (env("JOB_COMPLETION_INDEX"), env("SLURM_ARRAY_TASK_ID")) {
+        (Some(k), _) => Some(("JOB_COMPLETION_INDEX", count("JOB_COMPLETION_INDEX", &k)?)),
+        (None, Some(id)) => {
+            let id = count("SLURM_ARRAY_TASK_ID", &id)?;
+            let min = env("SLURM_ARRAY_TASK_MIN")
+                .map(|m| count("SLURM_ARRAY_TASK_MIN", &m))
+                .transpose()?
+                .unwrap_or(0);
+            let k = id.checked_sub(min).ok_or_else(|| {
+                anyhow!("SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}")
+            })?;
+            Some(("SLURM_ARRAY_TASK_ID", k))
+        }
+        (None, None) => None,
+    };
+    let n = match args.shards {
+        Some(n) => Some(n),
+        None => env("SLURM_ARRAY_TASK_COUNT")
+            .filter(|_| index.is_some_and(|(v, _)| v == "SLURM_ARRAY_TASK_ID"))
+            .map(|c| count("SLURM_ARRAY_TASK_COUNT", &c))
+            .transpose()?,
+    };
+    match (index, n) {
+        (None, None) => Ok((1, 1)),
+        (None, Some(n)) => bail!(
+            "--shards {n} without the shard's index: set JOB_COMPLETION_INDEX or \
+             SLURM_ARRAY_TASK_ID, or give --shard i/{n}"
+        ),
+        (Some((var, _)), None) => {
+            bail!("{var} is set: give the number of shards with --shards N (or --shard i/n)")
+        }
+        (Some((var, k)), Some(n)) if k >= n => {
+            bail!(
+                "{var} gives shard {} of {n}: expected an index below {n}",
+                k + 1
+            )
+        }
+        (Some((_, k)), Some(n)) => Ok((k + 1, n)),
+    }
+}
+
+/// One case's results.
+struct Row {
+    case: usize,
+    inputs: Vec<Cell>,
+    figures: JobFigures,
+}
+
+/// The job of one case, simulated on its battery.
+fn run_case(sweep: &Sweep, case: &Case) -> Result<Row> {
+    let s = sweep.scenario(case)?;
+    let (job, result) = super::run::simulate(&s)
+        .with_context(|| format!("case {} ({})", case.number, sweep.describe(case)))?;
+    Ok(Row {
+        case: case.number,
+        inputs: sweep
+            .parameters
+            .iter()
+            .zip(&case.values)
+            .map(|(p, v)| p.cell(v))
+            .collect(),
+        figures: JobFigures::of(&job, &result),
+    })
+}
+
+/// A result column: name, unit, and its value in a row.
+type Getter = fn(&JobFigures) -> Option<f64>;
+
+fn results() -> Vec<(&'static str, &'static str, Getter)> {
+    vec![
+        ("duration_h", "h", |f| Some(f.duration / 3600.0)),
+        ("energy_kwh", "kWh", |f| Some(f.energy / 3.6e6)),
+        ("mean_power_kw", "kW", |f| Some(f.mean_power / 1e3)),
+        ("peak_power_kw", "kW", |f| Some(f.peak_power / 1e3)),
+        ("lowest_soc", "1", |f| f.lowest_state_of_charge),
+        ("final_soc", "1", |f| f.final_state_of_charge),
+        ("rotary_use", "1", |f| Some(f.limit_use.rotary)),
+        ("mast_use", "1", |f| Some(f.limit_use.mast)),
+        ("pump_use", "1", |f| Some(f.limit_use.pump)),
+    ]
+}
+
+/// The energy-per-phase columns' names, in [`PHASE_KINDS`]' order.
+const PHASE_COLUMNS: [&str; 6] = [
+    "installation_kwh",
+    "pilot_bore_kwh",
+    "tool_change_kwh",
+    "reaming_kwh",
+    "pullback_kwh",
+    "uninstall_kwh",
+];
+
+const _: () = assert!(PHASE_COLUMNS.len() == PHASE_KINDS.len());
+
+/// The rows as one Arrow batch, units in each field's metadata.
+fn batch(sweep: &Sweep, rows: &[Row], shard: (usize, usize)) -> Result<RecordBatch> {
+    let unit = |u: &str| HashMap::from([("unit".to_string(), u.to_string())]);
+    let mut fields = vec![Field::new("case", DataType::UInt64, false)];
+    let mut columns: Vec<ArrayRef> = vec![Arc::new(UInt64Array::from_iter_values(
+        rows.iter().map(|r| r.case as u64),
+    ))];
+    for (k, p) in sweep.parameters.iter().enumerate() {
+        let numeric = rows.iter().all(|r| matches!(r.inputs[k], Cell::Number(_)));
+        if numeric {
+            let u = p.value_unit().unwrap_or_else(|| "1".into());
+            fields.push(Field::new(&p.path, DataType::Float64, false).with_metadata(unit(&u)));
+            columns.push(Arc::new(Float64Array::from_iter_values(rows.iter().map(
+                |r| match r.inputs[k] {
+                    Cell::Number(x) => x,
+                    Cell::Text(_) => unreachable!("checked numeric"),
+                },
+            ))));
+        } else {
+            fields.push(Field::new(&p.path, DataType::Utf8, false));
+            columns.push(Arc::new(StringArray::from_iter_values(rows.iter().map(
+                |r| match &r.inputs[k] {
+                    Cell::Number(x) => x.to_string(),
+                    Cell::Text(s) => s.clone(),
+                },
+            ))));
+        }
+    }
+    for (name, u, get) in results() {
+        let values: Vec<Option<f64>> = rows.iter().map(|r| get(&r.figures)).collect();
+        let nullable = values.iter().any(Option::is_none);
+        fields.push(Field::new(name, DataType::Float64, nullable).with_metadata(unit(u)));
+        columns.push(Arc::new(Float64Array::from(values)));
+    }
+    let text = |name: &str, nullable: bool, values: Vec<Option<String>>| {
+        (
+            Field::new(name, DataType::Utf8, nullable),
+            Arc::new(StringArray::from(values)) as ArrayRef,
+        )
+    };
+    for (field, column) in [
+        text(
+            "status",
+            false,
+            rows.iter()
+                .map(|r| {
+                    Some(
+                        if r.figures.finished {
+                            "finished"
+                        } else {
+                            "interrupted"
+                        }
+                        .into(),
+                    )
+                })
+                .collect(),
+        ),
+        text(
+            "reason",
+            true,
+            rows.iter()
+                .map(|r| r.figures.reason.map(String::from))
+                .collect(),
+        ),
+        text(
+            "reason_message",
+            true,
+            rows.iter()
+                .map(|r| r.figures.reason_message.clone())
+                .collect(),
+        ),
+        text(
+            "binding_limit",
+            false,
+            rows.iter()
+                .map(|r| Some(r.figures.limit_use.binding().into()))
+                .collect(),
+        ),
+    ] {
+        fields.push(field);
+        columns.push(column);
+    }
+    for (k, name) in PHASE_COLUMNS.iter().enumerate() {
+        fields.push(Field::new(*name, DataType::Float64, false).with_metadata(unit("kWh")));
+        columns.push(Arc::new(Float64Array::from_iter_values(
+            rows.iter().map(|r| r.figures.energy_by_phase[k] / 3.6e6),
+        )));
+    }
+    let sampling = format!("{:?}", sweep.sampling);
+    let metadata = HashMap::from([
+        ("edrill.sweep".to_string(), sweep.name.clone()),
+        ("edrill.scenario".to_string(), sweep.base_name.clone()),
+        ("edrill.sampling".to_string(), sampling),
+        ("edrill.seed".to_string(), sweep.seed.to_string()),
+        (
+            "edrill.shard".to_string(),
+            format!("{}/{}", shard.0, shard.1),
+        ),
+        ("edrill.cases".to_string(), sweep.cases.len().to_string()),
+    ]);
+    let schema = Arc::new(Schema::new_with_metadata(fields, metadata));
+    Ok(RecordBatch::try_new(schema, columns)?)
+}
+
+fn parquet_bytes(batch: &RecordBatch) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    let mut writer = parquet::arrow::ArrowWriter::try_new(&mut bytes, batch.schema(), None)?;
+    writer.write(batch)?;
+    writer.close()?;
+    Ok(bytes)
+}
+
+fn csv_bytes(batch: &RecordBatch) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let schema = batch.schema();
+    w.write_record(schema.fields().iter().map(|f| f.name().as_str()))?;
+    for i in 0..batch.num_rows() {
+        let record: Vec<String> = batch
+            .columns()
+            .iter()
+            .map(|c| {
+                if c.is_null(i) {
+                    String::new()
+                } else if let Some(a) = c.as_any().downcast_ref::<Float64Array>() {
+                    a.value(i).to_string()
+                } else if let Some(a) = c.as_any().downcast_ref::<UInt64Array>() {
+                    a.value(i).to_string()
+                } else if let Some(a) = c.as_any().downcast_ref::<StringArray>() {
+                    a.value(i).to_string()
+                } else {
+                    unreachable!("the sweep's columns are f64, u64 or text")
+                }
+            })
+            .collect();
+        w.write_record(&record)?;
+    }
+    Ok(w.into_inner().map_err(|e| anyhow!("{e}"))?)
+}
+
+/// A progress bar on stderr, hidden when stderr is not a terminal or with `--quiet`.
+pub fn progress(len: usize, quiet: bool, what: &str) -> indicatif::ProgressBar {
+    let target = if quiet {
+        indicatif::ProgressDrawTarget::hidden()
+    } else {
+        indicatif::ProgressDrawTarget::stderr()
+    };
+    let bar = indicatif::ProgressBar::with_draw_target(Some(len as u64), target);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_message(what.to_string());
+    bar
+}
+
+#[derive(serde::Serialize)]
+struct Distribution {
+    result: &'static str,
+    unit: &'static str,
+    cases: usize,
+    mean: f64,
+    p5: f64,
+    p50: f64,
+    p95: f64,
+    min: f64,
+    max: f64,
+    /// Spearman's ρ of each numeric input with this result, strongest first.
+    moved_by: Vec<(String, f64)>,
+}
+
+#[derive(serde::Serialize)]
+struct Summary<'a> {
+    sweep: &'a str,
+    scenario: &'a str,
+    sampling: String,
+    seed: u64,
+    shard: String,
+    cases: usize,
+    finished: usize,
+    interrupted: BTreeCount,
+    results: Vec<Distribution>,
+    files: Vec<String>,
+}
+
+/// How many cases stopped for each reason.
+type BTreeCount = std::collections::BTreeMap<&'static str, usize>;
+
+fn summary<'a>(
+    sweep: &'a Sweep,
+    rows: &[Row],
+    shard: (usize, usize),
+    files: Vec<String>,
+) -> Summary<'a> {
+    let mut interrupted = BTreeCount::new();
+    for r in rows {
+        if let Some(why) = r.figures.reason {
+            *interrupted.entry(why).or_default() += 1;
+        }
+    }
+    let inputs: Vec<(String, Vec<f64>)> = sweep
+        .parameters
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| {
+            rows.iter()
+                .map(|r| match r.inputs[k] {
+                    Cell::Number(x) => Some(x),
+                    Cell::Text(_) => None,
+                })
+                .collect::<Option<Vec<f64>>>()
+                .map(|x| (p.path.clone(), x))
+        })
+        .collect();
+    let results = results()
+        .into_iter()
+        .filter_map(|(name, unit, get)| {
+            let pairs: Vec<(usize, f64)> = rows
+                .iter()
+                .enumerate()
+                .filter_map(|(i, r)| get(&r.figures).map(|v| (i, v)))
+                .collect();
+            let mut sorted: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+            if sorted.is_empty() {
+                return None;
+            }
+            sorted.sort_by(f64::total_cmp);
+            let (lo, hi) = (sorted[0], sorted[sorted.len() - 1]);
+            // A result that does not move (but for rounding) is moved by nothing.
+            let moves = hi - lo > 1e-9 * lo.abs().max(hi.abs());
+            let y: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+            let mut moved_by: Vec<(String, f64)> = inputs
+                .iter()
+                .filter(|_| moves)
+                .filter_map(|(path, x)| {
+                    let x: Vec<f64> = pairs.iter().map(|p| x[p.0]).collect();
+                    explore::spearman(&x, &y).map(|rho| (path.clone(), rho))
+                })
+                .collect();
+            moved_by.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+            Some(Distribution {
+                result: name,
+                unit,
+                cases: sorted.len(),
+                mean: sorted.iter().sum::<f64>() / sorted.len() as f64,
+                p5: explore::quantile(&sorted, 0.05),
+                p50: explore::quantile(&sorted, 0.5),
+                p95: explore::quantile(&sorted, 0.95),
+                min: sorted[0],
+                max: sorted[sorted.len() - 1],
+                moved_by,
+            })
+        })
+        .collect();
+    Summary {
+        sweep: &sweep.name,
+        scenario: &sweep.base_name,
+        sampling: format!("{:?}", sweep.sampling),
+        seed: sweep.seed,
+        shard: format!("{}/{}", shard.0, shard.1),
+        cases: rows.len(),
+        finished: rows.iter().filter(|r| r.figures.finished).count(),
+        interrupted,
+        results,
+        files,
+    }
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    run_with_env(args, &|k| std::env::var(k).ok())
+}
+
+fn run_with_env(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<()> {
+    let shard = shard(args, env)?;
+    let sweep = edrill_scenario::sweep::load(&args.spec)?;
+    let cases: Vec<&Case> = sweep
+        .cases
+        .iter()
+        .filter(|c| (c.number - 1) % shard.1 == shard.0 - 1)
+        .collect();
+    // Every case is validated before any runs: a bad one is refused at once, nothing written.
+    if let Some((_, e)) = cases
+        .par_iter()
+        .filter_map(|c| sweep.scenario(c).err().map(|e| (c.number, e)))
+        .min_by_key(|(number, _)| *number)
+    {
+        return Err(e.into());
+    }
+    let bar = progress(cases.len(), args.quiet, "sweep");
+    let rows: Vec<Row> = cases
+        .par_iter()
+        .map(|c| {
+            let row = run_case(&sweep, c);
+            bar.inc(1);
+            row
+        })
+        .collect::<Result<_>>()?;
+    bar.finish_and_clear();
+    let mut files = vec![];
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let batch = batch(&sweep, &rows, shard)?;
+        let (ext, bytes) = if args.csv {
+            ("csv", csv_bytes(&batch)?)
+        } else {
+            ("parquet", parquet_bytes(&batch)?)
+        };
+        let path = dir.join(format!("sweep-{:04}-of-{:04}.{ext}", shard.0, shard.1));
+        let mut set = FileSet::default();
+        set.add(&path, |w| Ok(w.write_all(&bytes)?))?;
+        set.commit()?;
+        files.push(path.display().to_string());
+    }
+    let summary = summary(&sweep, &rows, shard, files);
+    if args.json {
+        return crate::output::print_json(&summary);
+    }
+    print_summary(&summary)
+}
+
+fn print_summary(s: &Summary) -> Result<()> {
+    let mut out = stdout();
+    writeln!(
+        out,
+        "{} on {}: {} cases ({}, seed {}), shard {}",
+        s.sweep, s.scenario, s.cases, s.sampling, s.seed, s.shard
+    )?;
+    let stopped: Vec<String> = s
+        .interrupted
+        .iter()
+        .map(|(k, n)| format!("{n} {k}"))
+        .collect();
+    writeln!(
+        out,
+        "  {} finished, {} interrupted{}",
+        s.finished,
+        s.cases - s.finished,
+        if stopped.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", stopped.join(", "))
+        }
+    )?;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "  {:<16} {:>5} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}   moved most by (Spearman's ρ)",
+        "result", "unit", "mean", "p5", "median", "p95", "min", "max"
+    )?;
+    for d in &s.results {
+        let moved: Vec<String> = d
+            .moved_by
+            .iter()
+            .take(3)
+            .map(|(p, rho)| format!("{p} {rho:+.2}"))
+            .collect();
+        writeln!(
+            out,
+            "  {:<16} {:>5} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4}   {}",
+            d.result,
+            d.unit,
+            d.mean,
+            d.p5,
+            d.p50,
+            d.p95,
+            d.min,
+            d.max,
+            moved.join(", ")
+        )?;
+    }
+    for f in &s.files {
+        writeln!(out, "  wrote {f}")?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(shard: Option<&str>, shards: Option<usize>) -> Args {
+        Args {
+            spec: PathBuf::from("x.toml"),
+            out: None,
+            csv: false,
+            shard: shard.map(String::from),
+            shards,
+            json: false,
+            quiet: true,
+        }
+    }
+
+    fn env(vars: &'static [(&'static str, &'static str)]) -> impl Fn(&str) -> Option<String> {
+        move |k| vars.iter().find(|v| v.0 == k).map(|v| v.1.to_string())
+    }
+
+    #[test]
+    fn the_shard_comes_from_the_flag_or_the_cluster_environment() {
+        let none = env(&[]);
+        assert_eq!(shard(&args(None, None), &none).unwrap(), (1, 1));
+        assert_eq!(shard(&args(Some("2/3"), None), &none).unwrap(), (2, 3));
+        let k8s = env(&[("JOB_COMPLETION_INDEX", "0")]);
+        assert_eq!(shard(&args(None, Some(4)), &k8s).unwrap(), (1, 4));
+        let slurm = env(&[
+            ("SLURM_ARRAY_TASK_ID", "7"),
+            ("SLURM_ARRAY_TASK_MIN", "5"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ]);
+        assert_eq!(shard(&args(None, None), &slurm).unwrap(), (3, 3));
+        for (a, e) in [
+            (args(Some("0/3"), None), env(&[])),
+            (args(Some("4/3"), None), env(&[])),
+            (args(Some("2"), None), env(&[])),
+            (args(Some("1/2"), Some(2)), env(&[])),
+            (args(None, Some(2)), env(&[])),
+            (args(None, None), env(&[("JOB_COMPLETION_INDEX", "1")])),
+            (args(None, Some(2)), env(&[("JOB_COMPLETION_INDEX", "2")])),
+            (args(None, Some(2)), env(&[("JOB_COMPLETION_INDEX", "x")])),
+        ] {
+            assert!(shard(&a, &e).is_err());
+        }
+    }
+}
