@@ -1043,13 +1043,31 @@ impl EcmState {
                 break;
             }
         }
+        self.record_history();
+        Ok(going.then_some(self.soc))
+    }
+
+    fn record_history(&mut self) {
         let sample = self.sample();
         if let Some(history) = &mut self.history
             && history.last().is_none_or(|s| s.time < sample.time)
         {
             history.push(sample);
         }
-        Ok(going.then_some(self.soc))
+    }
+
+    /// [`EcmState::step`] if the pack delivers the whole step without ending the job: the step
+    /// is run on a copy of the pack (without its history), which replaces the pack when it
+    /// lasted; otherwise nothing changes and None is returned.
+    pub fn step_whole(&mut self, load: f64, dt: f64, anchored: bool) -> Option<f64> {
+        let history = self.history.take();
+        let mut trial = self.clone();
+        self.history = history;
+        let soc = trial.step(load, dt, anchored).ok().flatten()?;
+        trial.history = self.history.take();
+        trial.record_history();
+        *self = trial;
+        Some(soc)
     }
 }
 
@@ -1058,6 +1076,10 @@ impl EcmState {
 impl crate::mission::EnergySource for EcmState {
     fn draw(&mut self, power: f64, dt: f64, anchored: bool) -> Option<f64> {
         self.step(power, dt, anchored).ok().flatten()
+    }
+
+    fn draw_whole(&mut self, power: f64, dt: f64, anchored: bool) -> Option<f64> {
+        self.step_whole(power, dt, anchored)
     }
 
     fn stop(&self) -> Option<crate::mission::Interruption> {

@@ -472,4 +472,17 @@ impl crate::mission::EnergySource for SocCounter {
     fn draw(&mut self, power: f64, dt: f64, anchored: bool) -> Option<f64> {
         self.step(power, dt, anchored).ok().flatten()
     }
+
+    /// The stored energy moves linearly over a step at constant power, so the pack lasts the
+    /// whole step exactly when it is above the floor at the step's end (as [`SocCounter::step`]
+    /// finds it).
+    fn draw_whole(&mut self, power: f64, dt: f64, anchored: bool) -> Option<f64> {
+        let charge = if anchored { self.charger.power } else { 0.0 };
+        let end = self.stored + self.pack.stored_energy_rate(power, charge) * dt;
+        let lasts = self.run.runs_out_at.is_none() && end >= self.pack.floor_energy();
+        if !(lasts && power.is_finite() && dt > 0.0 && dt.is_finite()) {
+            return None;
+        }
+        self.draw(power, dt, anchored)
+    }
 }

@@ -662,3 +662,36 @@ fn stepping_with_constant_power_matches_the_closed_forms() {
     );
     assert!(full.step(f64::NAN, 1.0, false).is_err());
 }
+
+#[test]
+fn a_whole_step_is_drawn_only_if_the_pack_lasts_it() {
+    // A lossless 50 kWh pack 50 % above its floor holds 25 kWh: one hour at 25 kW.
+    use crate::mission::EnergySource;
+    let pack = Pack::lossless(50.0 * KWH);
+    let floor = 1.0 - pack.depth_of_discharge;
+    let start = floor + 0.5;
+    let mut counter = SocCounter::new(&pack, Charger::NONE, start).unwrap();
+    let before = counter.stored_energy();
+    // An hour and a half: refused, nothing drawn.
+    assert_eq!(counter.draw_whole(25.0 * KW, 5400.0, false), None);
+    assert_eq!(counter.stored_energy(), before);
+    assert_eq!(counter.runs_out_at(), None);
+    // An hour less 10 s, as one step: the same as as many steps of 1 s (1e-9 relative).
+    let soc = counter.draw_whole(25.0 * KW, 3590.0, false).unwrap();
+    let mut fine = SocCounter::new(&pack, Charger::NONE, start).unwrap();
+    let mut last = start;
+    for _ in 0..3590 {
+        last = fine.draw(25.0 * KW, 1.0, false).unwrap();
+    }
+    assert_relative_eq!(soc, last, max_relative = 1e-9);
+    assert_relative_eq!(
+        soc,
+        floor + 10.0 * 25.0 * KW / pack.capacity(),
+        max_relative = 1e-9
+    );
+    // The 10 s left are refused as 11 s; a bad step is refused.
+    assert_eq!(counter.draw_whole(25.0 * KW, 11.0, false), None);
+    assert_eq!(counter.draw_whole(f64::NAN, 1.0, false), None);
+    assert_eq!(counter.draw_whole(1.0, 0.0, false), None);
+    assert!(counter.draw_whole(25.0 * KW, 9.0, false).is_some());
+}

@@ -334,3 +334,25 @@ fn bad_inputs_are_refused() {
     assert_eq!(Chemistry::parse("lfp"), Some(Chemistry::Lfp));
     assert_eq!(Chemistry::parse("LCO"), None);
 }
+
+#[test]
+fn a_whole_step_is_drawn_only_if_the_pack_lasts_it() {
+    // 30 kW from a full pack: an hour is too long (refused, the state untouched); ten minutes
+    // are drawn whole, exactly as one `step` (the same sub-steps on a copy).
+    let pack = lfp_pack();
+    let mut state = EcmState::new(&pack, 0.0, 1.0).unwrap().with_history();
+    let source: &mut dyn EnergySource = &mut state;
+    assert_eq!(source.draw_whole(30e3, 100.0 * 3600.0, false), None);
+    assert_eq!(state.soc(), 1.0);
+    assert_eq!(state.run().time, 0.0);
+    assert!(state.run().ended.is_none());
+    assert_eq!(state.history().len(), 1);
+    let mut reference = EcmState::new(&pack, 0.0, 1.0).unwrap().with_history();
+    let want = reference.step(30e3, 600.0, false).unwrap().unwrap();
+    let got = (&mut state as &mut dyn EnergySource)
+        .draw_whole(30e3, 600.0, false)
+        .unwrap();
+    assert_eq!(got, want);
+    assert_eq!(state.run(), reference.run());
+    assert_eq!(state.history(), reference.history());
+}
