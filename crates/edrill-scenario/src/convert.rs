@@ -86,6 +86,7 @@ impl Scenario {
             handling: spec.handling,
             auxiliaries: spec.auxiliaries,
             control_step: spec.control_step,
+            stepping: Default::default(),
         })
     }
 

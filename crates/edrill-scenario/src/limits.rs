@@ -54,7 +54,9 @@ pub const MAX_TOOL_DIAMETER: f64 = 5.0;
 pub const MAX_ADVANCE: f64 = 1.0;
 /// Fastest rotary speed, rad/s (1000 rpm; HDD rotaries turn below about 300 rpm).
 pub const MAX_ROTARY_SPEED: f64 = 1000.0 * std::f64::consts::PI / 30.0;
-/// Most controller steps of a job (its duration / `job.control_step`, plus a few per rod).
+/// Most controller steps of a job (its duration / `job.control_step`, plus a few per rod): the
+/// steps of the fixed stepping, which bound the adaptive one's (it takes far fewer, but falls
+/// back to controller steps wherever something switches).
 pub const MAX_JOB_STEPS: f64 = 2e6;
 /// Most lumped elements n_d of the torsional string.
 pub const MAX_TORSION_ELEMENTS: i64 = 200;
@@ -482,7 +484,9 @@ fn tool_sizes(src: &Source, raw: &RawScenario, s: &Scenario) -> R<()> {
 
 /// The job's controller steps, estimated from its phases: each drilling pass's run over its
 /// advance and its rod cycles, each timed phase, over the control step; plus a handful of
-/// shortened steps per activity.
+/// shortened steps per activity. This is the count of `job.stepping = "fixed"`, and a bound on
+/// the default adaptive stepping's, which takes controller steps only where something switches
+/// (and in the dynamic string's strokes).
 pub fn estimated_job_steps(job: &Job) -> f64 {
     let length = job.path.length();
     let rod = job.string.rods().rod_length;

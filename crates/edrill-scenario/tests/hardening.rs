@@ -209,14 +209,24 @@ fn a_file_with_a_non_utf8_byte_is_refused_at_its_line() {
 
 #[test]
 fn the_job_step_estimate_is_close_to_the_steps_the_reference_job_takes() {
+    // Within 5 % of the fixed stepping's count, and above the adaptive one's.
     let e = example("reference").unwrap();
     let s = parse_str(e.name, e.text, None).unwrap();
     let job = s.job().unwrap();
-    let steps = job.simulate(None).unwrap().samples.len() as f64;
+    let fixed = edrill::mission::Job {
+        stepping: edrill::mission::Stepping::Fixed,
+        ..job.clone()
+    };
+    let steps = fixed.simulate(None).unwrap().samples.len() as f64;
     let estimate = edrill_scenario::limits::estimated_job_steps(&job);
     assert!(
         (estimate - steps).abs() < 0.05 * steps,
         "estimate {estimate}, steps {steps}"
+    );
+    let adaptive = job.simulate(None).unwrap().samples.len() as f64;
+    assert!(
+        adaptive < estimate,
+        "adaptive {adaptive}, estimate {estimate}"
     );
 }
 

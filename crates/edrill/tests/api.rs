@@ -25,8 +25,14 @@ fn the_reference_job_runs_from_the_api_and_its_books_balance() {
     let lowest = r.lowest_state_of_charge().expect("ran on the pack");
     assert!(lowest > 0.0 && lowest <= r.final_state_of_charge().unwrap());
     assert!(r.samples.iter().all(|s| s.state_of_charge.is_some()));
-    // The battery model's samples: one per step and the end.
-    assert_eq!(r.power_samples().len(), r.samples.len() + 1);
+    // The battery model's samples: one per step, one more holding a step longer than two
+    // ramps to its last ramp, and the end.
+    let held = r
+        .samples
+        .iter()
+        .filter(|s| s.dt > 2.0 * edrill::mission::HOLD_RAMP)
+        .count();
+    assert_eq!(r.power_samples().len(), r.samples.len() + held + 1);
 }
 
 /// A short bore whose single reaming stroke runs on the dynamic string (51 m of 1.5 m rods: the

@@ -22,6 +22,7 @@ fn job(steps: &[(f64, usize, Consumers)]) -> JobResult {
                 pump_pressure: 0.0,
                 flow: 0.0,
                 power,
+                peak_power: power.total(),
                 state_of_charge: None,
             };
             t += dt;

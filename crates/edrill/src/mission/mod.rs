@@ -1,13 +1,23 @@
 //! The whole job: the work-cycle state machine driving the submodels, giving the rig's power
 //! profile and its energy per phase (paper section 4, Figures 13, 15, 16, 18, Table III).
 //!
-//! The master loop runs at the controller rate (a fixed step, cut short so that a stroke ends
-//! exactly at the end of the mast's travel and a timed step exactly on its timer). At each step
-//! only the submodels the activity needs are evaluated: the string and the cutting model while
-//! drilling a stroke, the rotary alone while making or breaking a joint, the traction model while
-//! tracking; the others cost nothing. In the quasi-static form (the default) the string's loads
-//! are the soft-string torque & drag ([`crate::friction`]) with the tool at its current position
-//! and the cutting loads ([`crate::cutting`]) at the tool. With [`StringModel::Dynamic`] each
+//! Steps are taken where something changes ([`Stepping::Adaptive`], the default). A timed
+//! activity (rod handling, tracking, anchoring, a tool change) draws a constant power: one step
+//! for its whole timer. A quasi-static stroke at constant commands has loads that change slowly
+//! with the tool's position: steps of [`STROKE_FRACTION`] of a rod (whole controller steps),
+//! with the loads at both ends of each step, their mean as its power. Where something switches
+//! within a long step the controller step (`Job::control_step`) takes over for its span, as the
+//! fixed stepping would: a drive or pump limit broken at either end, a battery that would not
+//! deliver the whole step ([`EnergySource::draw_whole`]); the dynamic string's strokes always
+//! take controller steps. Steps are cut short so that a stroke ends exactly at the end of the
+//! mast's travel, and a timed step exactly on its timer. [`Stepping::Fixed`] takes the
+//! controller step throughout: the reference the adaptive steps are tested against (within
+//! 0.1 % on every figure). At each step only the submodels the activity needs are evaluated:
+//! the string and the cutting model while drilling a stroke, the rotary alone while making or
+//! breaking a joint, the traction model while tracking; the others cost nothing. In the
+//! quasi-static form (the default) the string's loads are the soft-string torque & drag
+//! ([`crate::friction`]) with the tool at its position and the cutting loads
+//! ([`crate::cutting`]) at the tool. With [`StringModel::Dynamic`] each
 //! reaming stroke is integrated by the lumped torsional string ([`crate::torsion`], its own
 //! variable-step solver), whose rotary and mast loads and stall replace the rigid string's, and
 //! whose simulated advance moves the tool (the feed may wait for the rotary, lag or back off);
@@ -294,7 +304,31 @@ pub struct Job {
     pub auxiliaries: f64,
     /// Controller step, s.
     pub control_step: f64,
+    /// Long steps where nothing switches, or the controller step throughout.
+    pub stepping: Stepping,
 }
+
+/// How [`Job::simulate`] steps through the job.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stepping {
+    /// Long steps where nothing switches: a timed activity (constant power) in one step, a
+    /// quasi-static stroke in steps of about [`STROKE_FRACTION`] of a rod; the controller step
+    /// where a drive or pump limit is met, where the battery would not deliver a long step, and
+    /// throughout the dynamic string's strokes. Within 0.1 % of [`Stepping::Fixed`] on every
+    /// figure of a job, and about a hundred times faster.
+    #[default]
+    Adaptive,
+    /// The controller step ([`Job::control_step`]) throughout, cut short at the end of a stroke
+    /// or a timer: the reference the adaptive steps are tested against.
+    Fixed,
+}
+
+/// Length of a long step of a quasi-static stroke, as a fraction of a rod (rounded to whole
+/// controller steps). The loads change by about 1 % over a rod, nearly linearly; in half-rod
+/// steps every figure of the example jobs stays within 0.01 % of the fixed 1 s steps, whose own
+/// error (the loads at each step's start) is of that order.
+pub const STROKE_FRACTION: f64 = 0.5;
 
 /// Power (W) or energy (J) of each consumer.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
@@ -356,8 +390,12 @@ pub struct ProfileStep {
     pub pump_pressure: f64,
     /// Pump flow, m³/s.
     pub flow: f64,
-    /// Power of each consumer, W.
+    /// Power of each consumer, W. For a long step of a stroke, this and the loads above are
+    /// the mean of the step's ends (the positions are at its start).
     pub power: Consumers,
+    /// Highest electrical power within the step, W: the larger of the two ends of a long
+    /// stroke step; the step's power otherwise.
+    pub peak_power: f64,
     /// State of charge after the step, when a battery is simulated.
     pub state_of_charge: Option<f64>,
 }
@@ -512,22 +550,33 @@ impl JobResult {
             .filter_map(|s| s.state_of_charge)
             .reduce(f64::min)
     }
-    /// The job's power as the battery model's samples: the power of each step at its start,
-    /// and the last step's at the end (trapezoids between them: within one step of each power
-    /// change). The floating charge is available except while tracking.
+    /// The job's power as the battery model's samples, each step's power held over it: a
+    /// sample at each step's start, one more [`HOLD_RAMP`] before its end when the step is
+    /// longer than twice that, and the last step's at the end. The trapezoids between them
+    /// ramp to the next step's power over the last [`HOLD_RAMP`] of a step, or over a whole
+    /// step no longer than twice that. The floating charge is available except while tracking.
     pub fn power_samples(&self) -> Vec<crate::battery::PowerSample> {
         let sample = |time: f64, s: &ProfileStep| crate::battery::PowerSample {
             time,
             load: s.power.total(),
             anchored: s.activity != Activity::Tracking,
         };
-        let mut out: Vec<_> = self.samples.iter().map(|s| sample(s.t, s)).collect();
+        let mut out = Vec::with_capacity(self.samples.len() + 1);
+        for s in &self.samples {
+            out.push(sample(s.t, s));
+            if s.dt > 2.0 * HOLD_RAMP {
+                out.push(sample(s.t + s.dt - HOLD_RAMP, s));
+            }
+        }
         if let Some(last) = self.samples.last() {
             out.push(sample(last.t + last.dt, last));
         }
         out
     }
 }
+
+/// How long before the end of a long step [`JobResult::power_samples`] holds its power, s.
+pub const HOLD_RAMP: f64 = 1.0;
 
 /// Why a job could not be simulated at all.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -581,6 +630,28 @@ struct StepResult {
     seen: Observation,
     /// Distance the tool moved in a stroke step, m (0 otherwise).
     travel: f64,
+    /// A long step of the adaptive stepping (drawn whole from the source, or not taken).
+    long: bool,
+}
+
+/// The rigid string's loads at one tool position.
+#[derive(Debug, Clone)]
+struct RigidLoads {
+    /// Tool speed, m/s (positive toward the rig); rotary speed, rad/s.
+    v: f64,
+    omega: f64,
+    rig: crate::friction::RigLoads,
+    flow: f64,
+    pressure: f64,
+    stalled: Option<Interruption>,
+}
+
+/// The rigid string's loads and the electrical power at a tool position (m).
+#[derive(Debug, Clone)]
+struct Loads {
+    tool: f64,
+    loads: RigidLoads,
+    power: Consumers,
 }
 
 /// How far the current activity has got.
@@ -797,47 +868,18 @@ impl Job {
         (p, p / efficiency - p)
     }
 
-    /// One drilling step of at most `dt`: loads, powers, and how far the tool went.
-    #[allow(clippy::too_many_arguments)]
-    fn stroke_step(
-        &self,
-        prepared: &Prepared,
-        pass: &Pass,
-        progress: &Progress,
-        dt: f64,
-        t: f64,
-        phase: usize,
-        dynamic: Option<&DynamicStroke>,
-    ) -> StepResult {
+    /// The rigid string's loads with the tool at `tool`: torque & drag with the cut and the
+    /// pipe's pull at the tool, the pump's flow and pressure, and the limit they break (of
+    /// several, the last checked: cut, rotary, mast, pump).
+    fn rigid_loads(&self, prepared: &Prepared, pass: &Pass, phase: usize, tool: f64) -> RigidLoads {
         let toward_rig = !pass.kind.adds_rods();
-        let (_, target) = self.run_of(pass.kind);
-        // Distance left to the end of the stroke and to the end of the run.
-        let stroke_left = if toward_rig {
-            progress.carriage
-        } else {
-            self.rod_length() - progress.carriage
-        };
-        let run_left = (progress.tool - target).abs();
-        // The dynamic string moves the tool by the distance it simulated (the feed may wait,
-        // lag or back off); the rigid one by the commanded advance.
-        let asked = match dynamic {
-            Some(stroke) => (stroke.distance_at(t + dt) - stroke.distance_at(t)).max(0.0),
-            None => pass.advance * dt,
-        };
-        let travel = asked.min(stroke_left).min(run_left);
-        let dt = if travel < asked {
-            dt * travel / asked
-        } else {
-            dt
-        };
         let v = if toward_rig {
             pass.advance
         } else {
             -pass.advance
         };
         let omega = pass.rotary_speed;
-        let mut seen = Observation::default();
-
+        let mut stalled = None;
         let cut = if pass.specific_energy > 0.0 {
             match pass
                 .tool
@@ -849,7 +891,7 @@ impl Job {
             {
                 Ok(loads) => Some(loads),
                 Err(e) => {
-                    seen.stalled = Some(Interruption::CutNotSplit {
+                    stalled = Some(Interruption::CutNotSplit {
                         cause: e.to_string(),
                     });
                     None
@@ -859,7 +901,7 @@ impl Job {
             None
         };
         let (cut_thrust, cut_torque) = cut.map_or((0.0, 0.0), |c| (c.thrust, c.torque));
-        let pulled_in = self.bore_length() - progress.tool;
+        let pulled_in = self.bore_length() - tool;
         let pipe = interpolate(&prepared.pipe_pull[phase], pulled_in);
         // Pilot: weight on bit (compression at the tool); reaming: the reamer pulled into the face.
         let tool_force = if toward_rig {
@@ -874,11 +916,11 @@ impl Job {
             tool_force,
             tool_torque: cut_torque,
         };
-        let rig = rig_loads_with_tool_at(&prepared.bore, &input, progress.tool);
+        let rig = rig_loads_with_tool_at(&prepared.bore, &input, tool);
         let d = &self.rig;
         let torque_limit = d.rotary.max_output_effort(omega);
         if rig.torque > torque_limit {
-            seen.stalled = Some(Interruption::RotaryLimit {
+            stalled = Some(Interruption::RotaryLimit {
                 needed_nm: rig.torque,
                 available_nm: torque_limit,
                 speed_rpm: to_rpm(omega),
@@ -886,7 +928,7 @@ impl Job {
         }
         let force_limit = d.mast.max_output_effort(v.abs());
         if rig.axial_force.abs() > force_limit {
-            seen.stalled = Some(Interruption::MastLimit {
+            stalled = Some(Interruption::MastLimit {
                 needed_n: rig.axial_force.abs(),
                 available_n: force_limit,
                 speed_m_per_min: v.abs() * 60.0,
@@ -896,16 +938,117 @@ impl Job {
         let flow = pass.flow().unwrap_or(0.0);
         let pressure = self
             .pressure
-            .pressure_unchecked(flow, progress.tool.max(0.0), 0.0)
+            .pressure_unchecked(flow, tool.max(0.0), 0.0)
             .total;
         if let Some((limit, ratio)) = d.pump.violation(flow, pressure) {
-            seen.stalled = Some(Interruption::PumpLimit {
+            stalled = Some(Interruption::PumpLimit {
                 limit,
                 ratio,
                 flow_l_per_min: flow * 6e4,
                 pressure_bar: pressure / 1e5,
             });
         }
+        RigidLoads {
+            v,
+            omega,
+            rig,
+            flow,
+            pressure,
+            stalled,
+        }
+    }
+
+    /// Electrical power of each consumer in a stroke, from the rotary's and the mast's
+    /// mechanical power and the pump's duty.
+    fn stroke_power(
+        &self,
+        rotary_power: f64,
+        mast_power: f64,
+        flow: f64,
+        pressure: f64,
+    ) -> Consumers {
+        let d = &self.rig;
+        let (rotary, rotary_loss) = Self::drive(rotary_power, drive_efficiency(&d.rotary));
+        let (mast, mast_loss) = Self::drive(mast_power, drive_efficiency(&d.mast));
+        let (pump, pump_loss) = Self::drive(
+            d.pump.power(flow, pressure),
+            drive_efficiency(&d.pump_drive),
+        );
+        Consumers {
+            rotary,
+            mast,
+            pump,
+            traction: 0.0,
+            auxiliaries: self.auxiliaries,
+            drive_losses: rotary_loss + mast_loss + pump_loss,
+        }
+    }
+
+    /// The rigid string's loads and power with the tool at `tool`.
+    fn rigid_stroke(&self, prepared: &Prepared, pass: &Pass, phase: usize, tool: f64) -> Loads {
+        let loads = self.rigid_loads(prepared, pass, phase, tool);
+        let power = self.stroke_power(
+            loads.rig.torque * loads.omega,
+            loads.rig.axial_force * loads.v,
+            loads.flow,
+            loads.pressure,
+        );
+        Loads { tool, loads, power }
+    }
+
+    /// Distance left to the end of the stroke and to the end of the run, m.
+    fn stroke_left(&self, pass: &Pass, progress: &Progress) -> (f64, f64) {
+        let (_, target) = self.run_of(pass.kind);
+        let stroke_left = if pass.kind.adds_rods() {
+            self.rod_length() - progress.carriage
+        } else {
+            progress.carriage
+        };
+        (stroke_left, (progress.tool - target).abs())
+    }
+
+    /// Whether the stroke and the run end once the tool has moved `travel` from `progress`.
+    fn stroke_seen(&self, pass: &Pass, progress: &Progress, travel: f64) -> Observation {
+        let toward_rig = !pass.kind.adds_rods();
+        let (_, target) = self.run_of(pass.kind);
+        let tool_next = progress.tool + if toward_rig { -travel } else { travel };
+        let carriage_next = progress.carriage + if toward_rig { -travel } else { travel };
+        Observation {
+            activity_done: (carriage_next - if toward_rig { 0.0 } else { self.rod_length() }).abs()
+                < 1e-9,
+            tool_at_target: (tool_next - target).abs() < 1e-9,
+            ..Default::default()
+        }
+    }
+
+    /// One drilling step of at most `dt`: loads, powers, and how far the tool went.
+    #[allow(clippy::too_many_arguments)]
+    fn stroke_step(
+        &self,
+        prepared: &Prepared,
+        pass: &Pass,
+        progress: &Progress,
+        dt: f64,
+        t: f64,
+        phase: usize,
+        dynamic: Option<&DynamicStroke>,
+    ) -> StepResult {
+        let (stroke_left, run_left) = self.stroke_left(pass, progress);
+        // The dynamic string moves the tool by the distance it simulated (the feed may wait,
+        // lag or back off); the rigid one by the commanded advance.
+        let asked = match dynamic {
+            Some(stroke) => (stroke.distance_at(t + dt) - stroke.distance_at(t)).max(0.0),
+            None => pass.advance * dt,
+        };
+        let travel = asked.min(stroke_left).min(run_left);
+        let dt = if travel < asked {
+            dt * travel / asked
+        } else {
+            dt
+        };
+        let loads = self.rigid_loads(prepared, pass, phase, progress.tool);
+        let mut seen = self.stroke_seen(pass, progress, travel);
+        seen.stalled = loads.stalled.clone();
         // The dynamic string replaces the rigid one's rotary and mast loads, and its stall the
         // envelope checks (its drives saturate instead of failing).
         let (rig_torque, rotary_power, rig_force, mast_power) = match dynamic {
@@ -922,23 +1065,13 @@ impl Job {
                 )
             }
             None => (
-                rig.torque,
-                rig.torque * omega,
-                rig.axial_force,
-                rig.axial_force * v,
+                loads.rig.torque,
+                loads.rig.torque * loads.omega,
+                loads.rig.axial_force,
+                loads.rig.axial_force * loads.v,
             ),
         };
-        let (rotary, rotary_loss) = Self::drive(rotary_power, drive_efficiency(&d.rotary));
-        let (mast, mast_loss) = Self::drive(mast_power, drive_efficiency(&d.mast));
-        let (pump, pump_loss) = Self::drive(
-            d.pump.power(flow, pressure),
-            drive_efficiency(&d.pump_drive),
-        );
-        let tool_next = progress.tool + if toward_rig { -travel } else { travel };
-        let carriage_next = progress.carriage + if toward_rig { -travel } else { travel };
-        seen.activity_done =
-            (carriage_next - if toward_rig { 0.0 } else { self.rod_length() }).abs() < 1e-9;
-        seen.tool_at_target = (tool_next - target).abs() < 1e-9;
+        let power = self.stroke_power(rotary_power, mast_power, loads.flow, loads.pressure);
         StepResult {
             sample: ProfileStep {
                 t,
@@ -947,25 +1080,97 @@ impl Job {
                 activity: Activity::Stroke,
                 tool_position: progress.tool,
                 mast_position: progress.carriage,
-                axial_speed: v,
-                rotary_speed: omega,
+                axial_speed: loads.v,
+                rotary_speed: loads.omega,
                 rig_force,
                 rig_torque,
-                pump_pressure: pressure,
-                flow,
-                power: Consumers {
-                    rotary,
-                    mast,
-                    pump,
-                    traction: 0.0,
-                    auxiliaries: self.auxiliaries,
-                    drive_losses: rotary_loss + mast_loss + pump_loss,
-                },
+                pump_pressure: loads.pressure,
+                flow: loads.flow,
+                power,
+                peak_power: power.total(),
                 state_of_charge: None,
             },
             seen,
             travel,
+            long: false,
         }
+    }
+
+    /// A long step of a quasi-static stroke: about [`STROKE_FRACTION`] of a rod, a whole number
+    /// of controller steps (so that controller steps after it fall on the fixed run's times),
+    /// cut at the stroke's and the run's end. `None` when it would be no longer than a
+    /// controller step; `Err(dt)` when a limit is broken at its start or end: the controller
+    /// steps take those `dt` seconds instead, and stop where the limit is met.
+    ///
+    /// The loads are needed at both ends of the step, for the limits; the previous step's end
+    /// is this one's start (kept in `ends`), so a step costs one torque & drag evaluation. The
+    /// step's loads and power are the mean of its ends (the trapezoid rule), which gives the
+    /// energy to second order in the step, as the midpoint would: for the same evaluations
+    /// (the midpoint needs one more per step), half-length trapezoid steps have half the
+    /// midpoint's error. The step's peak is the larger end.
+    fn long_stroke_step(
+        &self,
+        prepared: &Prepared,
+        pass: &Pass,
+        progress: &Progress,
+        t: f64,
+        phase: usize,
+        ends: &mut Option<(usize, Loads)>,
+    ) -> Result<Option<StepResult>, f64> {
+        let c = self.control_step;
+        let steps = (STROKE_FRACTION * self.rod_length() / pass.advance / c).round();
+        if !(steps >= 2.0) {
+            return Ok(None);
+        }
+        let (stroke_left, run_left) = self.stroke_left(pass, progress);
+        let dt = steps * c;
+        let asked = pass.advance * dt;
+        let travel = asked.min(stroke_left).min(run_left);
+        let dt = if travel < asked {
+            dt * travel / asked
+        } else {
+            dt
+        };
+        if dt <= c {
+            return Ok(None);
+        }
+        let sign = if pass.kind.adds_rods() { 1.0 } else { -1.0 };
+        let start = match ends.take() {
+            Some((p, loads)) if p == phase && loads.tool == progress.tool => loads,
+            _ => self.rigid_stroke(prepared, pass, phase, progress.tool),
+        };
+        let end = self.rigid_stroke(prepared, pass, phase, progress.tool + sign * travel);
+        if start.loads.stalled.is_some() || end.loads.stalled.is_some() {
+            return Err(dt);
+        }
+        let (a, b) = (&start.loads, &end.loads);
+        let mut power = Consumers::default();
+        power.add_scaled(&start.power, 0.5);
+        power.add_scaled(&end.power, 0.5);
+        let sample = ProfileStep {
+            t,
+            dt,
+            phase,
+            activity: Activity::Stroke,
+            tool_position: progress.tool,
+            mast_position: progress.carriage,
+            axial_speed: a.v,
+            rotary_speed: a.omega,
+            rig_force: 0.5 * (a.rig.axial_force + b.rig.axial_force),
+            rig_torque: 0.5 * (a.rig.torque + b.rig.torque),
+            pump_pressure: 0.5 * (a.pressure + b.pressure),
+            flow: a.flow,
+            power,
+            peak_power: start.power.total().max(end.power.total()),
+            state_of_charge: None,
+        };
+        *ends = Some((phase, end));
+        Ok(Some(StepResult {
+            sample,
+            seen: self.stroke_seen(pass, progress, travel),
+            travel,
+            long: true,
+        }))
     }
 
     /// One step of a timed activity (everything but a stroke).
@@ -1034,6 +1239,7 @@ impl Job {
                 pump_pressure: 0.0,
                 flow: 0.0,
                 power,
+                peak_power: power.total(),
                 state_of_charge: None,
             },
             seen: Observation {
@@ -1041,6 +1247,7 @@ impl Job {
                 ..Default::default()
             },
             travel: 0.0,
+            long: false,
         }
     }
 
@@ -1059,32 +1266,83 @@ impl Job {
         let mut rods = vec![0usize; plan.len()];
         let mut dynamic: Option<DynamicStroke> = None;
         let mut strokes: Option<DynamicStrokes> = None;
+        // Adaptive stepping: the loads at the end of the last long stroke step, and the time
+        // until which controller steps stand in for a long step that was not taken.
+        let mut ends: Option<(usize, Loads)> = None;
+        let mut fine_until = f64::NEG_INFINITY;
         let ending = loop {
             let phase_data = &self.phases[state.phase];
             let anchored = !matches!(state.activity, Activity::Tracking);
-            let mut step = match (phase_data, state.activity) {
-                (Phase::Drilling(pass), Activity::Stroke) => {
-                    if let (StringModel::Dynamic(ds), PhaseKind::Reaming, None) =
-                        (&self.string_model, pass.kind, &dynamic)
-                        && progress.tool >= MIN_DYNAMIC_STRING
-                    {
-                        let stroke = self.dynamic_stroke(ds, pass, &progress, t)?;
-                        strokes
-                            .get_or_insert_with(DynamicStrokes::default)
-                            .add(stroke.run.stick_slip_severity, progress.tool);
-                        dynamic = Some(stroke);
+            if let (Phase::Drilling(pass), Activity::Stroke) = (phase_data, state.activity)
+                && let (StringModel::Dynamic(ds), PhaseKind::Reaming, None) =
+                    (&self.string_model, pass.kind, &dynamic)
+                && progress.tool >= MIN_DYNAMIC_STRING
+            {
+                let stroke = self.dynamic_stroke(ds, pass, &progress, t)?;
+                strokes
+                    .get_or_insert_with(DynamicStrokes::default)
+                    .add(stroke.run.stick_slip_severity, progress.tool);
+                dynamic = Some(stroke);
+            }
+            let mut long = None;
+            if self.stepping == Stepping::Adaptive
+                && dynamic.is_none()
+                && t >= fine_until - 1e-6 * self.control_step
+            {
+                let planned = match (phase_data, state.activity) {
+                    (Phase::Drilling(pass), Activity::Stroke) => {
+                        self.long_stroke_step(&prepared, pass, &progress, t, state.phase, &mut ends)
                     }
-                    self.stroke_step(
-                        &prepared,
-                        pass,
-                        &progress,
-                        self.control_step,
-                        t,
-                        state.phase,
-                        dynamic.as_ref(),
-                    )
+                    (_, activity) => {
+                        let whole = self.timed_step(
+                            &prepared,
+                            phase_data,
+                            activity,
+                            &progress,
+                            progress.timer,
+                            t,
+                            state.phase,
+                        );
+                        Ok((whole.sample.dt > self.control_step).then_some(StepResult {
+                            long: true,
+                            ..whole
+                        }))
+                    }
+                };
+                match planned {
+                    Ok(Some(mut step)) => {
+                        // The source delivers the whole step, or nothing is drawn and the
+                        // controller steps take it (the battery empties, or a pack limit is met,
+                        // within it).
+                        let s = &mut step.sample;
+                        let whole = match source.as_deref_mut() {
+                            Some(src) => src.draw_whole(s.power.total(), s.dt, anchored).map(Some),
+                            None => Some(None),
+                        };
+                        match whole {
+                            Some(soc) => {
+                                s.state_of_charge = soc;
+                                long = Some(step);
+                            }
+                            None => fine_until = t + s.dt,
+                        }
+                    }
+                    Ok(None) => {}
+                    Err(dt) => fine_until = t + dt,
                 }
-                (_, activity) => self.timed_step(
+            }
+            let mut step = match (long, phase_data, state.activity) {
+                (Some(step), _, _) => step,
+                (None, Phase::Drilling(pass), Activity::Stroke) => self.stroke_step(
+                    &prepared,
+                    pass,
+                    &progress,
+                    self.control_step,
+                    t,
+                    state.phase,
+                    dynamic.as_ref(),
+                ),
+                (None, _, activity) => self.timed_step(
                     &prepared,
                     phase_data,
                     activity,
@@ -1097,9 +1355,9 @@ impl Job {
             let dt = step.sample.dt;
             // A step of no length (a phase of zero distance or duration) is skipped: it draws
             // nothing. A step whose load meets a limit is not run: the job ends with that limit
-            // before the step's energy is drawn or recorded.
+            // before the step's energy is drawn or recorded. A long step has been drawn whole.
             let runs = dt > 0.0 && step.seen.stalled.is_none();
-            if let Some(src) = source.as_deref_mut().filter(|_| runs) {
+            if let Some(src) = source.as_deref_mut().filter(|_| runs && !step.long) {
                 step.sample.state_of_charge = src.draw(step.sample.power.total(), dt, anchored);
                 if step.sample.state_of_charge.is_none() {
                     match src.stop() {
@@ -1152,6 +1410,7 @@ impl Job {
                 Transition::Stay => {}
                 Transition::Go(next) => {
                     dynamic = None;
+                    fine_until = f64::NEG_INFINITY;
                     if matches!(next.activity, Activity::Handling(s) if s == HandlingStep::BreakJoint)
                     {
                         rods[state.phase] += 1;
@@ -1293,7 +1552,7 @@ fn summarise(samples: &[ProfileStep], plan: &[PhaseKind], rods: &[usize]) -> Vec
             } else {
                 0.0
             },
-            peak_power: run.iter().map(|s| s.power.total()).fold(0.0, f64::max),
+            peak_power: run.iter().map(|s| s.peak_power).fold(0.0, f64::max),
             max_hourly_energy: max_window_energy(run, 3600.0),
             energy_by_consumer: by,
             rods_handled: rods[phase],
@@ -1303,18 +1562,44 @@ fn summarise(samples: &[ProfileStep], plan: &[PhaseKind], rods: &[usize]) -> Vec
     out
 }
 
-/// Largest energy drawn in any window of `window` seconds (two pointers over the samples).
+/// Largest energy drawn in any window of `window` seconds of a run of contiguous steps, the
+/// power constant over each step (the whole run's energy when it is no longer). A window's
+/// energy is piecewise linear in its start, with a break wherever one of its edges crosses a
+/// step boundary, so the largest is found with an edge on a boundary: windows starting at each
+/// boundary and windows ending at each, swept with two pointers.
 fn max_window_energy(run: &[ProfileStep], window: f64) -> f64 {
-    let mut best = 0.0f64;
-    let mut energy = 0.0;
-    let mut lo = 0;
-    for hi in 0..run.len() {
-        energy += run[hi].power.total() * run[hi].dt;
-        while run[hi].t + run[hi].dt - run[lo].t > window + 1e-9 {
-            energy -= run[lo].power.total() * run[lo].dt;
-            lo += 1;
+    let Some(last) = run.last() else {
+        return 0.0;
+    };
+    // Boundaries b[k] (b[n]: the run's end) and the energy drawn before each, e[k].
+    let n = run.len();
+    let mut b: Vec<f64> = run.iter().map(|s| s.t).collect();
+    b.push(last.t + last.dt);
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(0.0);
+    for s in run {
+        e.push(e[e.len() - 1] + s.power.total() * s.dt);
+    }
+    if b[n] - b[0] <= window + 1e-9 {
+        return e[n];
+    }
+    // Energy drawn before time x, with `k` the step x lies in (moved forward as x grows).
+    let before = |x: f64, k: &mut usize| {
+        while *k + 1 < n && b[*k + 1] <= x {
+            *k += 1;
         }
-        best = best.max(energy);
+        e[*k] + run[*k].power.total() * (x - b[*k]).clamp(0.0, run[*k].dt)
+    };
+    let mut best = 0.0f64;
+    let (mut k, mut j) = (0, 0);
+    for i in 0..=n {
+        // Starting at b[i], and ending at b[i].
+        if b[i] + window <= b[n] {
+            best = best.max(before(b[i] + window, &mut k) - e[i]);
+        }
+        if b[i] - window >= b[0] {
+            best = best.max(e[i] - before(b[i] - window, &mut j));
+        }
     }
     best
 }

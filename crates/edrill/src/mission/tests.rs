@@ -66,6 +66,7 @@ fn job(phases: Vec<Phase>) -> Job {
         handling: Handling::default(),
         auxiliaries: 1000.0,
         control_step: 1.0,
+        stepping: Stepping::Adaptive,
     }
 }
 
@@ -455,4 +456,317 @@ fn a_step_over_a_limit_ends_the_job_before_its_energy_is_drawn() {
     assert!(r.samples.iter().all(|s| s.activity != Activity::Stroke));
     // Without a battery the same limit ends it the same way.
     assert_eq!(j.simulate(None).unwrap().ending, r.ending);
+}
+
+/// The job with the fixed 1 s steps.
+fn fixed(j: &Job) -> Job {
+    Job {
+        stepping: Stepping::Fixed,
+        ..j.clone()
+    }
+}
+
+fn pilot() -> Pass {
+    Pass {
+        kind: PhaseKind::PilotBore,
+        tool: ToolFace::Pilot { diameter: 0.08 },
+        advance: 2.0 / 60.0,
+        rotary_speed: rpm(100.0),
+        ..ream(10.0)
+    }
+}
+
+/// A step of `dt` s at `power` W from `t`.
+fn flat(t: f64, dt: f64, power: f64) -> ProfileStep {
+    ProfileStep {
+        t,
+        dt,
+        phase: 0,
+        activity: Activity::Setup,
+        tool_position: 0.0,
+        mast_position: 0.0,
+        axial_speed: 0.0,
+        rotary_speed: 0.0,
+        rig_force: 0.0,
+        rig_torque: 0.0,
+        pump_pressure: 0.0,
+        flow: 0.0,
+        power: Consumers {
+            auxiliaries: power,
+            ..Default::default()
+        },
+        peak_power: power,
+        state_of_charge: None,
+    }
+}
+
+#[test]
+fn the_window_energy_is_the_largest_over_every_window_start() {
+    // Steps of 0.3 s to 20 min at 0-30 kW (a fixed pseudo-random series), 12 h in all.
+    let mut seed = 12345u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut run = Vec::new();
+    let mut t = 100.0;
+    while t < 100.0 + 12.0 * 3600.0 {
+        let dt = if next() < 0.3 {
+            0.3 + next()
+        } else {
+            1200.0 * next()
+        };
+        run.push(flat(t, dt, 30e3 * next()));
+        t += dt;
+    }
+    let window = 3600.0;
+    let exact = max_window_energy(&run, window);
+    // Brute force: the energy of the window starting every 0.25 s, by the overlap with every
+    // step. It can miss the best start by 0.25 s, i.e. 0.25 s of the highest power at most.
+    let energy_from = |a: f64| -> f64 {
+        run.iter()
+            .map(|s| {
+                let overlap = (s.t + s.dt).min(a + window) - s.t.max(a);
+                s.power.total() * overlap.max(0.0)
+            })
+            .sum()
+    };
+    let (start, end) = (run[0].t, t);
+    let grid = 0.25;
+    let brute = (0..)
+        .map(|k| start + k as f64 * grid)
+        .take_while(|a| a + window <= end)
+        .map(energy_from)
+        .fold(0.0, f64::max);
+    assert!(exact >= brute - 1e-6, "{exact} J < {brute} J");
+    assert!(exact - brute <= 30e3 * grid, "{exact} J vs {brute} J");
+    // And it is a window's energy: the best window with an edge on a boundary (1e-9 relative).
+    let edges = run
+        .iter()
+        .map(|s| s.t)
+        .chain(run.iter().map(|s| s.t + s.dt - window))
+        .filter(|&a| a >= start && a + window <= end);
+    let on_edges = edges.map(energy_from).fold(0.0, f64::max);
+    assert_relative_eq!(exact, on_edges, max_relative = 1e-9);
+    // A run no longer than the window gives its whole energy.
+    let short = &run[..3];
+    let total: f64 = short.iter().map(|s| s.power.total() * s.dt).sum();
+    let span = short[2].t + short[2].dt - short[0].t;
+    assert_relative_eq!(max_window_energy(short, span), total, max_relative = 1e-12);
+    assert_eq!(max_window_energy(&[], window), 0.0);
+}
+
+#[test]
+fn a_timed_activity_takes_one_step_for_its_whole_timer() {
+    let site = SiteMove {
+        distance: 100.0,
+        traction: Traction::Given {
+            speed: 0.8,
+            power: 8000.0,
+        },
+        anchoring_time: 600.0,
+        anchoring_power: 3000.0,
+    };
+    let j = job(vec![Phase::Installation(site), Phase::ToolChange(1800.0)]);
+    let a = j.simulate(None).unwrap();
+    let f = fixed(&j).simulate(None).unwrap();
+    // Tracking 125 s, anchoring 600 s, tool change 1800 s: three steps, against 2525 of 1 s.
+    assert_eq!(a.samples.len(), 3);
+    assert_eq!(f.samples.len(), 2525);
+    // Constant power: the same energies and durations (1e-12 relative).
+    for (p, q) in a.phases.iter().zip(&f.phases) {
+        assert_relative_eq!(p.energy, q.energy, max_relative = 1e-12);
+        assert_relative_eq!(p.duration, q.duration, max_relative = 1e-12);
+        assert_relative_eq!(
+            p.max_hourly_energy,
+            q.max_hourly_energy,
+            max_relative = 1e-12
+        );
+    }
+    // The battery's samples hold each step's power to the last second of it.
+    let series = a.power_samples();
+    assert_eq!(series.len(), 2 * 3 + 1);
+    assert_eq!(series[1].time, 124.0);
+    assert_eq!(series[1].load, series[0].load);
+}
+
+#[test]
+fn adaptive_strokes_match_the_fixed_steps_within_0_1_percent() {
+    let pipe_free_pullback = Pass {
+        kind: PhaseKind::Pullback,
+        specific_energy: 0.0,
+        advance: 2.0 / 60.0,
+        flow_factor: 2.0,
+        ..ream(10.0)
+    };
+    let j = job(vec![
+        Phase::Drilling(pilot()),
+        Phase::ToolChange(1800.0),
+        Phase::Drilling(ream(10.0)),
+        Phase::ToolChange(1800.0),
+        Phase::Drilling(pipe_free_pullback),
+    ]);
+    let a = j.simulate(None).unwrap();
+    let f = fixed(&j).simulate(None).unwrap();
+    assert_eq!(a.ending, Ending::Finished);
+    assert_eq!(f.ending, Ending::Finished);
+    assert!(a.samples.len() * 20 < f.samples.len());
+    // Same strokes and rods; the same duration to round-off (the steps end where the strokes do).
+    assert_eq!(stroke_runs(&a.samples).len(), stroke_runs(&f.samples).len());
+    assert_relative_eq!(a.duration(), f.duration(), max_relative = 1e-12);
+    let close = |x: f64, y: f64| assert_relative_eq!(x, y, max_relative = 1e-3);
+    close(a.energy(), f.energy());
+    close(a.peak_power(), f.peak_power());
+    for (p, q) in a.phases.iter().zip(&f.phases) {
+        assert_eq!(p.rods_handled, q.rods_handled);
+        close(p.energy, q.energy);
+        close(p.peak_power, q.peak_power);
+        close(p.max_hourly_energy, q.max_hourly_energy);
+        close(p.energy_by_consumer.rotary, q.energy_by_consumer.rotary);
+        close(p.energy_by_consumer.pump, q.energy_by_consumer.pump);
+        close(p.energy_by_consumer.mast, q.energy_by_consumer.mast);
+    }
+}
+
+/// The stroke the job ended in (its samples' phase and tool position at the end), and when.
+fn end_of(r: &JobResult) -> (Activity, f64) {
+    let last = r.samples.last().unwrap();
+    (last.activity, r.duration())
+}
+
+#[test]
+fn a_limit_met_mid_stroke_ends_both_steppings_alike() {
+    // The pump's pressure (10 bar + 0.15 bar/m) reaches its limit with 100.4 m of string in
+    // the hole, 1.4 m into a pilot stroke: the long step that would cross it is not taken.
+    let mut j = job(vec![Phase::Drilling(pilot())]);
+    j.rig.pump.max_pressure = 10e5 + 0.15e5 * 100.4;
+    let a = j.simulate(None).unwrap();
+    let f = fixed(&j).simulate(None).unwrap();
+    for r in [&a, &f] {
+        assert!(
+            matches!(
+                r.ending,
+                Ending::Interrupted(Interruption::PumpLimit {
+                    limit: crate::hydraulics::PumpLimit::Pressure,
+                    ..
+                })
+            ),
+            "{:?}",
+            r.ending
+        );
+        assert_eq!(end_of(r).0, Activity::Stroke);
+    }
+    // The controller steps after the refused long step fall on the fixed run's times: the
+    // same end to round-off (within one controller step is what is asked).
+    assert!(
+        (a.duration() - f.duration()).abs() <= 1e-6,
+        "{} vs {}",
+        a.duration(),
+        f.duration()
+    );
+    let tool = |r: &JobResult| r.samples.last().unwrap().tool_position;
+    assert!((tool(&a) - 100.4).abs() < 2.0 / 60.0 + 1e-9);
+    assert_relative_eq!(a.energy(), f.energy(), max_relative = 1e-3);
+}
+
+#[test]
+fn a_battery_that_empties_mid_stroke_ends_both_steppings_alike() {
+    use crate::battery::{Charger, Pack, SocCounter};
+    let j = job(vec![
+        Phase::Drilling(pilot()),
+        Phase::ToolChange(1800.0),
+        Phase::Drilling(ream(10.0)),
+    ]);
+    // A pack that holds the energy drawn up to the middle of the 30th ream stroke.
+    let f = fixed(&j).simulate(None).unwrap();
+    let stroke = stroke_runs(&f.samples)
+        .into_iter()
+        .filter(|s| s[0].phase == 2)
+        .nth(30)
+        .unwrap();
+    let middle = stroke[stroke.len() / 2].t;
+    let usable: f64 = f
+        .samples
+        .iter()
+        .take_while(|s| s.t < middle)
+        .map(|s| s.power.total() * s.dt)
+        .sum();
+    let pack = Pack::lossless(usable);
+    let run = |j: &Job| {
+        let mut counter = SocCounter::new(&pack, Charger::NONE, 1.0).unwrap();
+        j.simulate(Some(&mut counter)).unwrap()
+    };
+    let (a, f) = (run(&j), run(&fixed(&j)));
+    for r in [&a, &f] {
+        assert_eq!(r.ending, Ending::Interrupted(Interruption::BatteryEmpty));
+        assert_eq!(end_of(r).0, Activity::Stroke);
+        assert!(
+            (r.duration() - middle).abs() <= 2.0,
+            "{} vs {middle}",
+            r.duration()
+        );
+    }
+    // Within one controller step of each other.
+    assert!(
+        (a.duration() - f.duration()).abs() <= 1.0 + 1e-9,
+        "{} vs {}",
+        a.duration(),
+        f.duration()
+    );
+    assert!(a.samples.len() * 20 < f.samples.len());
+}
+
+#[test]
+fn a_battery_that_empties_in_a_timed_activity_ends_within_its_second() {
+    use crate::battery::{Charger, Pack, SocCounter};
+    // 2.5 kW for an hour's tool change from a 1000 s pack: out at 1000 s.
+    let j = job(vec![Phase::ToolChange(3600.0)]);
+    let pack = Pack::lossless(2500.0 * 1000.5);
+    let run = |j: &Job| {
+        let mut counter = SocCounter::new(&pack, Charger::NONE, 1.0).unwrap();
+        j.simulate(Some(&mut counter)).unwrap()
+    };
+    let (a, f) = (run(&j), run(&fixed(&j)));
+    assert_eq!(a.ending, Ending::Interrupted(Interruption::BatteryEmpty));
+    assert_eq!(f.ending, a.ending);
+    assert_eq!(a.duration(), f.duration());
+    assert_eq!(a.duration(), 1001.0);
+}
+
+#[test]
+fn an_equivalent_circuit_pack_that_empties_ends_both_steppings_alike() {
+    use crate::battery::ecm::{AH, Chemistry, EcmPack, EcmState, PackLimit};
+    // 16 × 12 LFP cells of 20 Ah (about 11 kWh usable), allowed 5 C: empty while reaming.
+    let j = job(vec![
+        Phase::ToolChange(600.0),
+        Phase::Drilling(pilot()),
+        Phase::Drilling(ream(10.0)),
+    ]);
+    let mut pack = EcmPack::typical(Chemistry::Lfp, 20.0 * AH, 16, 12).unwrap();
+    pack.cell.max_discharge_c_rate = 5.0;
+    let run = |j: &Job| {
+        let mut state = EcmState::new(&pack, 0.0, 1.0).unwrap();
+        let r = j.simulate(Some(&mut state)).unwrap();
+        (r, state.run().soc)
+    };
+    let ((a, soc_a), (f, soc_f)) = (run(&j), run(&fixed(&j)));
+    for r in [&a, &f] {
+        match &r.ending {
+            Ending::Interrupted(Interruption::PackLimit { limit, .. }) => {
+                assert!(matches!(limit, PackLimit::Empty { .. }), "{limit}")
+            }
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(end_of(r).0, Activity::Stroke);
+    }
+    assert!(
+        (a.duration() - f.duration()).abs() <= 1.0 + 1e-9,
+        "{} vs {}",
+        a.duration(),
+        f.duration()
+    );
+    assert!((soc_a - soc_f).abs() < 1e-3);
+    assert!(a.samples.len() * 10 < f.samples.len());
 }
