@@ -86,7 +86,7 @@ impl Scenario {
             handling: spec.handling,
             auxiliaries: spec.auxiliaries,
             control_step: spec.control_step,
-            stepping: Default::default(),
+            stepping: spec.stepping,
         })
     }
 

@@ -50,6 +50,8 @@ pub struct JobSpec {
     pub auxiliaries: f64,
     /// Controller step, s.
     pub control_step: f64,
+    /// Long steps where nothing switches (default), or the controller step throughout.
+    pub stepping: edrill::mission::Stepping,
 }
 
 /// A site move; with `[tracks]` the undercarriage model gives its speed and power.
@@ -477,6 +479,13 @@ pub(crate) fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> 
         None => false,
         Some(v) => src.choice(v, "job.string", &["quasi-static", "dynamic"])? == "dynamic",
     };
+    let stepping = match &j.stepping {
+        None => edrill::mission::Stepping::Adaptive,
+        Some(v) => match src.choice(v, "job.stepping", &["adaptive", "fixed"])? {
+            "fixed" => edrill::mission::Stepping::Fixed,
+            _ => edrill::mission::Stepping::Adaptive,
+        },
+    };
     if let Some(n) = &j.string_elements {
         return Err(src.error(
             n.span(),
@@ -509,5 +518,6 @@ pub(crate) fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> 
             Sign::Positive,
             1.0,
         )?,
+        stepping,
     })
 }

@@ -258,6 +258,8 @@ pub(crate) struct RawJob {
     pub string: Option<Spanned<String>>,
     /// Lumped inertias of the dynamic string (default 5).
     pub string_elements: Option<Spanned<i64>>,
+    /// `adaptive` (default: long steps where nothing switches) or `fixed` (the controller step).
+    pub stepping: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]

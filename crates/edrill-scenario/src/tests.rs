@@ -323,3 +323,24 @@ fn the_string_elements_are_set_once_in_torsion() {
     assert_eq!(e.field, "job.string_elements");
     assert!(e.message.contains("torsion.elements"), "{e}");
 }
+
+#[test]
+fn the_job_steps_adaptive_unless_told_fixed() {
+    use edrill::mission::Stepping;
+    let s = parse_str("reference", REFERENCE, None).unwrap();
+    assert_eq!(s.job().unwrap().stepping, Stepping::Adaptive);
+    let fixed = with(
+        "control_step = \"1 s\"",
+        "control_step = \"1 s\"\nstepping = \"fixed\"",
+    );
+    let s = parse_str("fixed", &fixed, None).unwrap();
+    assert_eq!(s.job().unwrap().stepping, Stepping::Fixed);
+    let text = with(
+        "control_step = \"1 s\"",
+        "control_step = \"1 s\"\nstepping = \"fine\"",
+    );
+    let e = refuse(&text);
+    assert_eq!(e.field, "job.stepping");
+    assert_eq!(e.line, line_of(&text, "stepping = \"fine\""));
+    assert!(e.message.contains("not one of: adaptive, fixed"), "{e}");
+}
