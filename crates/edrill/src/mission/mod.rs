@@ -315,8 +315,9 @@ pub enum Stepping {
     /// Long steps where nothing switches: a timed activity (constant power) in one step, a
     /// quasi-static stroke in steps of about [`STROKE_FRACTION`] of a rod; the controller step
     /// where a drive or pump limit is met, where the battery would not deliver a long step, and
-    /// throughout the dynamic string's strokes. Within 0.1 % of [`Stepping::Fixed`] on every
-    /// figure of a job, and about a hundred times faster.
+    /// throughout the dynamic string's strokes. Every figure of the example jobs lies within
+    /// 0.01 % of [`Stepping::Fixed`]'s (0.1 % is tested); the reference job runs about a hundred
+    /// times faster.
     #[default]
     Adaptive,
     /// The controller step ([`Job::control_step`]) throughout, cut short at the end of a stroke
