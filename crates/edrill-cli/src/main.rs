@@ -47,6 +47,8 @@ enum Command {
     Pullback(cmd::pullback::Args),
     /// The whole job over a sweep's cases (grid, random, Latin hypercube), in parallel, to Parquet.
     Sweep(cmd::sweep::Args),
+    /// The settings that minimise the job's duration, energy or cost under its limits.
+    Optimize(cmd::optimize::Args),
     /// Frac-out: the Delft limit pressure of the soil against the annular pressure per phase.
     FracOut(cmd::frac_out::Args),
 }
@@ -75,6 +77,7 @@ fn main() -> ExitCode {
         Some(Command::FracOut(args)) => cmd::frac_out::run(&args),
         Some(Command::Compare(args)) => cmd::compare::run(&args),
         Some(Command::Sweep(args)) => cmd::sweep::run(&args),
+        Some(Command::Optimize(args)) => cmd::optimize::run(&args),
         None => cmd::run::run(&cmd::run::Args::default()),
     };
     // What is still buffered must reach stdout too, or the command fails.

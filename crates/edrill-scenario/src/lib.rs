@@ -22,6 +22,7 @@ mod examples;
 mod files;
 pub mod job;
 pub mod limits;
+pub mod optimize;
 pub mod power;
 mod raw;
 mod resolve;

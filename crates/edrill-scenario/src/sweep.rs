@@ -139,10 +139,10 @@ pub struct Sweep {
     pub name: String,
     /// The base scenario's name.
     pub base_name: String,
-    base: toml::Table,
-    base_dir: Option<PathBuf>,
-    /// How the cases were chosen.
-    pub sampling: Sampling,
+    pub(crate) base: toml::Table,
+    pub(crate) base_dir: Option<PathBuf>,
+    /// How the cases were chosen (`None`: an optimisation's, evaluated one after the other).
+    pub sampling: Option<Sampling>,
     /// The seed of random sampling and of the Latin hypercube.
     pub seed: u64,
     /// The parameters, in the file's order.
@@ -155,13 +155,13 @@ type R<T> = Result<T, ScenarioError>;
 
 /// One segment of a scenario path: a key or an array index.
 #[derive(Debug, Clone, PartialEq)]
-enum Segment {
+pub(crate) enum Segment {
     Key(String),
     Index(usize),
 }
 
 /// `job.reaming[0].advance` into its segments; `None` if it is not such a path.
-fn segments(path: &str) -> Option<Vec<Segment>> {
+pub(crate) fn segments(path: &str) -> Option<Vec<Segment>> {
     let bare = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
     let mut out = Vec::new();
     for part in path.split('.') {
@@ -472,6 +472,12 @@ fn resolve_parameter(src: &Source, raw: &Spanned<RawParameter>, random: bool) ->
 
 /// Read and validate a sweep file: its base scenario, parameters and cases.
 pub fn load(path: &Path) -> R<Sweep> {
+    let (name, text) = read(path)?;
+    parse(&name, &text, path.parent())
+}
+
+/// A sweep's or an optimisation's file, whole: (name, text).
+pub(crate) fn read(path: &Path) -> R<(String, String)> {
     let name = path.display().to_string();
     let whole = |message: String| ScenarioError {
         file: name.clone(),
@@ -484,7 +490,7 @@ pub fn load(path: &Path) -> R<Sweep> {
         .map_err(|e| whole(format!("cannot read the file: {e}")))?
         .map_err(|max| whole(format!("the file is larger than {} MiB", max >> 20)))?;
     let text = String::from_utf8(bytes).map_err(|_| whole("the file is not UTF-8 text".into()))?;
-    parse(&name, &text, path.parent())
+    Ok((name, text))
 }
 
 /// Validate a sweep's text; `base_dir` resolves the base scenario's file.
@@ -617,22 +623,17 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Sweep> {
         base_name,
         base,
         base_dir,
-        sampling,
+        sampling: Some(sampling),
         seed,
         parameters,
         cases,
     };
-    // Every path must be settable in the base (the values are checked case by case).
-    for (p, v) in sweep.parameters.iter().zip(&sweep.cases[0].values) {
-        let mut t = sweep.base.clone();
-        set(&mut t, &segments(&p.path).expect("checked"), v.clone())
-            .map_err(|e| sweep.at_parameter(p, format!("path `{}`: {e}", p.path)))?;
-    }
+    sweep.check_paths(&sweep.cases[0].values)?;
     Ok(sweep)
 }
 
 /// The base scenario named by `scenario`: an embedded example, or a file beside the sweep.
-fn base_scenario(
+pub(crate) fn base_scenario(
     src: &Source,
     scenario: &Spanned<String>,
     dir: Option<&Path>,
@@ -665,7 +666,31 @@ fn base_scenario(
 }
 
 impl Sweep {
-    fn at_parameter(&self, p: &Parameter, message: String) -> ScenarioError {
+    /// Every path must be settable in the base (the values are checked case by case).
+    pub(crate) fn check_paths(&self, values: &[Value]) -> R<()> {
+        for (p, v) in self.parameters.iter().zip(values) {
+            let mut t = self.base.clone();
+            set(&mut t, &segments(&p.path).expect("checked"), v.clone())
+                .map_err(|e| self.at_parameter(p, format!("path `{}`: {e}", p.path)))?;
+        }
+        Ok(())
+    }
+
+    /// The case numbered `number` at the unit-cube point `u` (one coordinate per parameter):
+    /// each parameter's value at `u`, as a random sample takes it.
+    pub fn case_at(&self, number: usize, u: &[f64]) -> Case {
+        Case {
+            number,
+            values: self
+                .parameters
+                .iter()
+                .zip(u)
+                .map(|(p, &u)| p.sampled(u))
+                .collect(),
+        }
+    }
+
+    pub(crate) fn at_parameter(&self, p: &Parameter, message: String) -> ScenarioError {
         ScenarioError {
             file: self.name.clone(),
             line: p.line,

@@ -12,6 +12,11 @@
 //! Quantiles interpolate linearly between order statistics (Hyndman & Fan 1996, type 7, the
 //! default of NumPy and R); the rank correlation is Spearman's ρ with average ranks for ties.
 //!
+//! The optimiser ([`minimize`]) is argmin's Nelder–Mead simplex (Nelder & Mead 1965) over the
+//! unit cube of the variables, from a feasible start: a point outside the cube or where the job
+//! is not feasible (a limit stopped it, the pack ran out) costs more than the start, so the
+//! simplex turns back from it, and the point returned is the best feasible one evaluated.
+//!
 //! Left out: quasi-random (Sobol) sequences, correlated inputs, variance-based sensitivity
 //! indices (Sobol's), which need designed samples of their own.
 
@@ -20,6 +25,8 @@ use crate::mission::{Ending, Interruption, Job, JobResult};
 use rand::{Rng, SeedableRng, seq::SliceRandom};
 use rand_chacha::ChaCha8Rng;
 use statrs::distribution::{ContinuousCDF, Normal};
+use std::cell::RefCell;
+use std::rc::Rc;
 
 /// Why an exploration input was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -30,6 +37,9 @@ pub enum ExploreError {
     /// A design with no parameter, no case or too many cases.
     #[error("{0}")]
     BadDesign(String),
+    /// The optimiser could not run, or its objective failed.
+    #[error("the optimiser: {0}")]
+    Optimiser(String),
 }
 
 /// A parameter's distribution.
@@ -475,6 +485,119 @@ impl JobFigures {
             energy_by_phase,
         }
     }
+}
+
+/// What an optimisation's objective gives at one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// The value to minimise (meaningful where feasible).
+    pub objective: f64,
+    /// Whether the point meets every constraint.
+    pub feasible: bool,
+}
+
+/// The best feasible point an optimisation found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Optimum {
+    /// Its coordinates in the unit cube.
+    pub point: Vec<f64>,
+    /// Its objective.
+    pub objective: f64,
+    /// Points evaluated in all.
+    pub evaluations: usize,
+}
+
+/// Smallest spread of the simplex's objective values at which the search stops.
+pub const OBJECTIVE_TOLERANCE: f64 = 1e-9;
+
+struct Problem<F> {
+    f: F,
+    start_objective: f64,
+    best: Rc<RefCell<Optimum>>,
+    failure: Rc<RefCell<Option<String>>>,
+}
+
+impl<F: Fn(&[f64]) -> Result<Evaluation, String>> argmin::core::CostFunction for Problem<F> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        let penalty = self.start_objective.abs() + 1.0;
+        let outside: f64 = x.iter().map(|&u| (-u).max(u - 1.0).max(0.0)).sum();
+        if outside > 0.0 || self.failure.borrow().is_some() {
+            return Ok(self.start_objective + penalty * (1.0 + outside));
+        }
+        self.best.borrow_mut().evaluations += 1;
+        match (self.f)(x) {
+            Ok(e) if e.feasible && e.objective.is_finite() => {
+                let mut best = self.best.borrow_mut();
+                if e.objective < best.objective {
+                    best.point = x.clone();
+                    best.objective = e.objective;
+                }
+                Ok(e.objective)
+            }
+            Ok(_) => Ok(self.start_objective + penalty),
+            // argmin's Nelder–Mead unwraps a cost's error: the failure is kept, reported after
+            // the run, and the points after it are not evaluated.
+            Err(why) => {
+                *self.failure.borrow_mut() = Some(why);
+                Ok(self.start_objective + penalty)
+            }
+        }
+    }
+}
+
+/// Minimise `f` over the unit cube from the feasible point `start`, with at most about
+/// `max_evaluations` evaluations (Nelder–Mead; its first simplex steps 0.1 along each axis,
+/// inward). `f` returns the objective and whether the point is feasible, or why it failed.
+pub fn minimize<F: Fn(&[f64]) -> Result<Evaluation, String>>(
+    f: F,
+    start: &[f64],
+    max_evaluations: usize,
+) -> Result<Optimum, ExploreError> {
+    use argmin::core::Executor;
+    if start.is_empty() || start.iter().any(|u| !(0.0..=1.0).contains(u)) {
+        return Err(ExploreError::Optimiser(format!(
+            "the start must be a point of the unit cube, got {start:?}"
+        )));
+    }
+    let first = f(start).map_err(ExploreError::Optimiser)?;
+    if !(first.feasible && first.objective.is_finite()) {
+        return Err(ExploreError::Optimiser(
+            "the start is not feasible: the search needs a feasible start".into(),
+        ));
+    }
+    let mut simplex = vec![start.to_vec()];
+    for i in 0..start.len() {
+        let mut v = start.to_vec();
+        v[i] += if v[i] + 0.1 <= 1.0 { 0.1 } else { -0.1 };
+        simplex.push(v);
+    }
+    let best = Rc::new(RefCell::new(Optimum {
+        point: start.to_vec(),
+        objective: first.objective,
+        evaluations: 1,
+    }));
+    let failure = Rc::new(RefCell::new(None));
+    let problem = Problem {
+        f,
+        start_objective: first.objective,
+        best: best.clone(),
+        failure: failure.clone(),
+    };
+    let solver = argmin::solver::neldermead::NelderMead::new(simplex)
+        .with_sd_tolerance(OBJECTIVE_TOLERANCE * (first.objective.abs() + 1.0))
+        .map_err(|e| ExploreError::Optimiser(e.to_string()))?;
+    // Each iteration evaluates one to n + 2 points; the budget counts iterations.
+    let run = Executor::new(problem, solver)
+        .configure(|state| state.max_iters(max_evaluations as u64))
+        .run();
+    if let Some(why) = failure.borrow_mut().take() {
+        return Err(ExploreError::Optimiser(why));
+    }
+    run.map_err(|e| ExploreError::Optimiser(e.to_string()))?;
+    Ok(best.borrow().clone())
 }
 
 /// The kebab-case name of an interruption, as its JSON `kind`.

@@ -6,6 +6,7 @@ pub mod compare;
 pub mod envelope;
 pub mod example;
 pub mod frac_out;
+pub mod optimize;
 pub mod plan;
 pub mod pullback;
 pub mod run;

@@ -253,7 +253,9 @@ fn batch(sweep: &Sweep, rows: &[Row], shard: (usize, usize)) -> Result<RecordBat
             rows.iter().map(|r| r.figures.energy_by_phase[k] / 3.6e6),
         )));
     }
-    let sampling = format!("{:?}", sweep.sampling);
+    let sampling = sweep
+        .sampling
+        .map_or("optimisation".into(), |s| format!("{s:?}"));
     let metadata = HashMap::from([
         ("edrill.sweep".to_string(), sweep.name.clone()),
         ("edrill.scenario".to_string(), sweep.base_name.clone()),
@@ -422,7 +424,9 @@ fn summary<'a>(
     Summary {
         sweep: &sweep.name,
         scenario: &sweep.base_name,
-        sampling: format!("{:?}", sweep.sampling),
+        sampling: sweep
+            .sampling
+            .map_or("optimisation".into(), |s| format!("{s:?}")),
         seed: sweep.seed,
         shard: format!("{}/{}", shard.0, shard.1),
         cases: rows.len(),

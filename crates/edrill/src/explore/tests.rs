@@ -238,3 +238,87 @@ fn spearman_matches_scipy_and_its_limits() {
         .count();
     assert!(passes >= 19);
 }
+
+#[test]
+fn the_optimiser_finds_a_quadratic_minimum() {
+    // Tolerance 1e-3 in the unit cube (the simplex stops on a 1e-9 spread of the objective).
+    let f = |x: &[f64]| {
+        Ok(Evaluation {
+            objective: (x[0] - 0.3).powi(2) + 2.0 * (x[1] - 0.7).powi(2),
+            feasible: true,
+        })
+    };
+    let o = minimize(f, &[0.9, 0.1], 500).unwrap();
+    assert!(
+        (o.point[0] - 0.3).abs() < 1e-3 && (o.point[1] - 0.7).abs() < 1e-3,
+        "{o:?}"
+    );
+}
+
+#[test]
+fn the_optimiser_stops_at_a_constraint_and_never_returns_an_infeasible_point() {
+    // Maximise x + y (minimise its negative) with x ≤ 0.62 and y ≤ 0.35: the corner, within
+    // 1e-3; every point it returns is feasible.
+    let feasible = |x: &[f64]| x[0] <= 0.62 && x[1] <= 0.35;
+    let f = |x: &[f64]| {
+        Ok(Evaluation {
+            objective: -(x[0] + x[1]),
+            feasible: feasible(x),
+        })
+    };
+    for start in [[0.1, 0.1], [0.6, 0.0], [0.0, 0.3]] {
+        let o = minimize(f, &start, 1000).unwrap();
+        assert!(feasible(&o.point), "{o:?}");
+        assert!(
+            (o.point[0] - 0.62).abs() < 2e-3 && (o.point[1] - 0.35).abs() < 2e-3,
+            "{start:?}: {o:?}"
+        );
+    }
+    // And the optimum at the box's edge: minimise x alone.
+    let edge = minimize(
+        |x| {
+            Ok(Evaluation {
+                objective: x[0],
+                feasible: true,
+            })
+        },
+        &[0.5],
+        300,
+    )
+    .unwrap();
+    assert!(edge.point[0] >= 0.0 && edge.point[0] < 1e-3);
+}
+
+#[test]
+fn the_optimiser_refuses_an_infeasible_start_and_reports_a_failing_objective() {
+    let never = |_: &[f64]| {
+        Ok(Evaluation {
+            objective: 1.0,
+            feasible: false,
+        })
+    };
+    assert!(minimize(never, &[0.5], 10).is_err());
+    assert!(
+        minimize(
+            |_| Ok(Evaluation {
+                objective: 0.0,
+                feasible: true
+            }),
+            &[1.5],
+            10
+        )
+        .is_err()
+    );
+    let fails = |x: &[f64]| {
+        if x[0] > 0.55 {
+            Err("the job failed".to_string())
+        } else {
+            Ok(Evaluation {
+                objective: -x[0],
+                feasible: true,
+            })
+        }
+    };
+    let e = minimize(fails, &[0.5], 100).unwrap_err();
+    assert!(e.to_string().contains("the job failed"), "{e}");
+}

@@ -1,4 +1,5 @@
-//! `edrill sweep`: shards, Parquet read back, CSV, determinism and refusals, end to end.
+//! `edrill sweep` (shards, Parquet read back, CSV, determinism, refusals) and `edrill optimize`,
+//! end to end.
 
 mod common;
 use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
@@ -286,4 +287,70 @@ fn a_bad_case_is_refused_before_anything_runs_and_nothing_is_written() {
     assert!(!out_dir.exists());
     let out = edrill(&["sweep", &spec, "--shard", "4/3"]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// The reference job with its ream at `advance` (m/min): whether it finishes on its pack.
+fn ream_finishes(advance: f64) -> bool {
+    let e = edrill_scenario::example("reference").unwrap();
+    let s = edrill_scenario::parse_str(e.name, e.text, None).unwrap();
+    let mut job = s.job().unwrap();
+    for p in &mut job.phases {
+        if let edrill::mission::Phase::Drilling(pass) = p
+            && pass.kind == edrill::mission::state::PhaseKind::Reaming
+        {
+            pass.advance = advance / 60.0;
+        }
+    }
+    let mut pack = s.battery().unwrap();
+    job.simulate(Some(&mut pack)).unwrap().ending == edrill::mission::Ending::Finished
+}
+
+#[test]
+fn the_optimiser_finds_the_fastest_feasible_ream_that_bisection_finds() {
+    // The shortest job at 80 rpm reams as fast as the limits let it: the boundary between the
+    // jobs that finish and those a limit stops, found here by bisection on the job itself to
+    // 1e-6 m/min. The optimiser's answer is within 0.5 % of it and on its feasible side.
+    let (mut lo, mut hi) = (0.35, 1.2);
+    assert!(ream_finishes(lo) && !ream_finishes(hi));
+    while hi - lo > 1e-6 {
+        let mid = 0.5 * (lo + hi);
+        if ream_finishes(mid) {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let dir = folder("optimize");
+    let spec = dir.join("opt.toml");
+    std::fs::write(
+        &spec,
+        "scenario = \"reference\"\nmax_evaluations = 80\n[[variable]]\npath = \"job.reaming[0].advance\"\nunit = \"m/min\"\nmin = 0.1\nmax = 1.2\n",
+    )
+    .unwrap();
+    let r = common::json(&["optimize", spec.to_str().unwrap(), "--json", "--quiet"]);
+    let best = r["optimum"]["settings"][0][1].as_f64().unwrap();
+    assert!(
+        best <= hi,
+        "{best} beyond the boundary's bracket [{lo}, {hi}]"
+    );
+    assert!((best - lo).abs() < 5e-3 * lo, "{best} against {lo}");
+    assert!(ream_finishes(best));
+    assert!(r["optimum"]["limit_use"]["rotary"].as_f64().unwrap() <= 1.0);
+    assert!(r["improvement_percent"].as_f64().unwrap() > 0.0);
+    assert_eq!(r["optimum"]["binding_limit"], "rotary");
+}
+
+#[test]
+fn an_optimisation_that_cannot_start_is_refused() {
+    let dir = folder("optimize-bad");
+    let spec = dir.join("opt.toml");
+    // At 1.2 m/min the rotary cannot turn the reamer: the start is not feasible.
+    std::fs::write(
+        &spec,
+        "scenario = \"reference\"\n[[variable]]\npath = \"job.reaming[0].advance\"\nunit = \"m/min\"\nmin = 0.1\nmax = 1.5\nstart = 1.2\n",
+    )
+    .unwrap();
+    let out = edrill(&["optimize", spec.to_str().unwrap(), "--quiet"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not feasible"));
 }

@@ -1,0 +1,358 @@
+//! Optimisation files: a base scenario, the settings to choose (scenario paths between bounds)
+//! and what to minimise, for `edrill optimize`.
+//!
+//! ```toml
+//! scenario = "reference"
+//! objective = "duration"            # duration (default) | energy | cost
+//! # cost = { per_hour = 180, per_kwh = 0.3 }   # for objective = "cost", in any one currency
+//! max_evaluations = 200             # default 200
+//!
+//! [[variable]]
+//! path = "job.reaming[0].advance"
+//! unit = "m/min"
+//! min = 0.1
+//! max = 1.0                         # the search starts from the base scenario's own value
+//! ```
+//!
+//! The variables are a sweep's parameters, uniform between their bounds
+//! ([`crate::sweep::Sweep`]); each point the optimiser evaluates is a case of it, validated like
+//! a scenario. The start is the base's own value of each variable (or `start`), which must lie
+//! within its bounds.
+
+use crate::error::{ScenarioError, Source};
+use crate::sweep::{self, Levels, Parameter, Sweep, segments};
+use edrill::explore::Distribution;
+use edrill::units::parse_quantity;
+use serde::Deserialize;
+use std::path::Path;
+use toml::{Spanned, Value};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOptimization {
+    scenario: Spanned<String>,
+    objective: Option<Spanned<String>>,
+    cost: Option<Spanned<RawCost>>,
+    max_evaluations: Option<Spanned<i64>>,
+    #[serde(default, rename = "variable")]
+    variables: Vec<Spanned<RawVariable>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+#[derive(Clone, Copy)]
+struct RawCost {
+    per_hour: f64,
+    per_kwh: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVariable {
+    path: Spanned<String>,
+    unit: Option<Spanned<String>>,
+    min: Spanned<f64>,
+    max: Spanned<f64>,
+    start: Option<Spanned<f64>>,
+}
+
+/// What the optimiser minimises.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Objective {
+    /// The job's duration.
+    Duration,
+    /// The energy it draws.
+    Energy,
+    /// `per_hour · hours + per_kwh · kWh`.
+    Cost {
+        /// Cost of an hour of the job.
+        per_hour: f64,
+        /// Cost of a kWh drawn.
+        per_kwh: f64,
+    },
+}
+
+impl Objective {
+    /// The objective of a job of `duration` s that drew `energy` J.
+    pub fn of(&self, duration: f64, energy: f64) -> f64 {
+        let (h, kwh) = (duration / 3600.0, energy / 3.6e6);
+        match *self {
+            Self::Duration => h,
+            Self::Energy => kwh,
+            Self::Cost { per_hour, per_kwh } => per_hour * h + per_kwh * kwh,
+        }
+    }
+
+    /// Its name and unit, e.g. `("duration", "h")`.
+    pub fn label(&self) -> (&'static str, &'static str) {
+        match self {
+            Self::Duration => ("duration", "h"),
+            Self::Energy => ("energy", "kWh"),
+            Self::Cost { .. } => ("cost", "currency"),
+        }
+    }
+}
+
+/// A validated optimisation.
+#[derive(Debug, Clone)]
+pub struct Optimization {
+    /// The variables as a sweep's parameters (no cases): [`Sweep::case_at`] gives a point's.
+    pub problem: Sweep,
+    /// What to minimise.
+    pub objective: Objective,
+    /// The most points to evaluate (Nelder–Mead iterations).
+    pub max_evaluations: usize,
+    /// The start in the unit cube: the base's own settings.
+    pub start: Vec<f64>,
+}
+
+type R<T> = Result<T, ScenarioError>;
+
+/// Read and validate an optimisation file.
+pub fn load(path: &Path) -> R<Optimization> {
+    let (name, text) = sweep::read(path)?;
+    parse(&name, &text, path.parent())
+}
+
+/// The value at `path` in `table`, if there is one.
+fn get<'a>(table: &'a toml::Table, path: &[sweep::Segment]) -> Option<&'a Value> {
+    let mut here: Option<&Value> = None;
+    for s in path {
+        here = match (s, here) {
+            (sweep::Segment::Key(k), None) => table.get(k),
+            (sweep::Segment::Key(k), Some(Value::Table(t))) => t.get(k),
+            (sweep::Segment::Index(i), Some(Value::Array(a))) => a.get(*i),
+            _ => None,
+        };
+        here?;
+    }
+    here
+}
+
+/// Validate an optimisation's text; `base_dir` resolves the base scenario's file.
+pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Optimization> {
+    let src = Source { name, text };
+    let raw: RawOptimization = toml::from_str(text).map_err(|e| src.from_toml(&e))?;
+    let objective_span = raw.objective.as_ref().map_or(0..0, Spanned::span);
+    let objective = match (
+        raw.objective.as_ref().map(|o| o.get_ref().as_str()),
+        &raw.cost,
+    ) {
+        (None | Some("duration"), None) => Objective::Duration,
+        (Some("energy"), None) => Objective::Energy,
+        (Some("cost"), Some(c)) => {
+            let RawCost { per_hour, per_kwh } = *c.get_ref();
+            let valid = |x: f64| x >= 0.0 && x.is_finite();
+            if !(valid(per_hour) && valid(per_kwh)) || per_hour + per_kwh <= 0.0 {
+                return Err(src.error(
+                    c.span(),
+                    "cost",
+                    "per_hour and per_kwh must be finite, ≥ 0 and not both 0",
+                ));
+            }
+            Objective::Cost { per_hour, per_kwh }
+        }
+        (Some("cost"), None) => {
+            return Err(src.error(
+                objective_span,
+                "objective",
+                "a cost needs cost = { per_hour, per_kwh }",
+            ));
+        }
+        (None | Some("duration" | "energy"), Some(c)) => {
+            return Err(src.error(c.span(), "cost", "cost is for objective = \"cost\""));
+        }
+        (Some(other), _) => {
+            return Err(src.error(
+                objective_span,
+                "objective",
+                format!("`{other}`: expected duration, energy or cost"),
+            ));
+        }
+    };
+    let max_evaluations = match &raw.max_evaluations {
+        None => 200,
+        Some(m) => usize::try_from(*m.get_ref())
+            .ok()
+            .filter(|n| (1..=100_000).contains(n))
+            .ok_or_else(|| src.error(m.span(), "max_evaluations", "expected 1 to 100000"))?,
+    };
+    let (base_name, base_text, base_dir) = sweep::base_scenario(&src, &raw.scenario, base_dir)?;
+    let base_scenario = crate::parse_str(&base_name, &base_text, base_dir.as_deref())?;
+    if base_scenario.job().is_none() {
+        return Err(src.error(
+            raw.scenario.span(),
+            "scenario",
+            format!("`{base_name}` has no [job] section: the optimiser runs the whole job"),
+        ));
+    }
+    let base: toml::Table = base_text
+        .parse()
+        .map_err(|e: toml::de::Error| src.from_toml(&e))?;
+    if raw.variables.is_empty() {
+        return Err(src.error(
+            0..0,
+            "variable",
+            "no [[variable]]: name at least one setting",
+        ));
+    }
+    let (mut parameters, mut start) = (Vec::new(), Vec::new());
+    for v in &raw.variables {
+        let v = v.get_ref();
+        let path = v.path.get_ref().clone();
+        let Some(segs) = segments(&path) else {
+            return Err(src.error(
+                v.path.span(),
+                "variable.path",
+                format!("`{path}` is not a scenario path"),
+            ));
+        };
+        if parameters.iter().any(|p: &Parameter| p.path == path) {
+            return Err(src.error(
+                v.path.span(),
+                "variable.path",
+                format!("`{path}` is given twice"),
+            ));
+        }
+        let unit = v.unit.as_ref().map(|u| u.get_ref().trim().to_string());
+        let (min, max) = (*v.min.get_ref(), *v.max.get_ref());
+        let d = Distribution::uniform(min, max)
+            .map_err(|e| src.error(v.max.span(), "variable.max", e.to_string()))?;
+        // The start: `start`, else the base's own value, in the variable's unit.
+        let own = match (&v.start, get(&base, &segs)) {
+            (Some(s), _) => Some((*s.get_ref(), s.span())),
+            (None, Some(Value::Float(x))) if unit.is_none() => Some((*x, v.path.span())),
+            (None, Some(Value::Integer(i))) if unit.is_none() => Some((*i as f64, v.path.span())),
+            (None, Some(Value::String(q))) => unit.as_ref().and_then(|u| {
+                let (a, b) = (
+                    parse_quantity(q).ok()?,
+                    parse_quantity(&format!("1 {u}")).ok()?,
+                );
+                (a.dimension == b.dimension).then_some((a.value / b.value, v.path.span()))
+            }),
+            _ => None,
+        };
+        let Some((x0, span)) = own else {
+            return Err(src.error(
+                v.path.span(),
+                "variable.start",
+                format!(
+                    "the base scenario has no value of `{path}` in {}: give `start`",
+                    unit.as_deref().unwrap_or("plain numbers")
+                ),
+            ));
+        };
+        if !(min..=max).contains(&x0) {
+            return Err(src.error(
+                span,
+                "variable.start",
+                format!("the start {x0} of `{path}` is outside [min, max] = [{min}, {max}]"),
+            ));
+        }
+        start.push((x0 - min) / (max - min));
+        parameters.push(Parameter {
+            path,
+            unit,
+            line: src.locate(v.min.span().start).0,
+            levels: Levels::Distribution(d),
+        });
+    }
+    let problem = Sweep {
+        name: name.to_string(),
+        base_name,
+        base,
+        base_dir,
+        sampling: None,
+        seed: 0,
+        parameters,
+        cases: vec![],
+    };
+    problem.check_paths(&problem.case_at(0, &start).values)?;
+    Ok(Optimization {
+        problem,
+        objective,
+        max_evaluations,
+        start,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn refused(text: &str) -> ScenarioError {
+        parse("opt.toml", text, None).expect_err("refused")
+    }
+
+    #[test]
+    fn the_start_is_the_base_value_in_the_unit_cube() {
+        let o = parse(
+            "opt.toml",
+            "scenario = \"reference\"\n[[variable]]\npath = \"job.reaming[0].advance\"\nunit = \"m/min\"\nmin = 0.1\nmax = 0.6\n[[variable]]\npath = \"friction.mu\"\nmin = 0.2\nmax = 0.4\n",
+            None,
+        )
+        .unwrap();
+        // The reference reams at 0.35 m/min with μ = 0.3 (1e-12).
+        assert!(
+            (o.start[0] - 0.5).abs() < 1e-12 && (o.start[1] - 0.5).abs() < 1e-12,
+            "{:?}",
+            o.start
+        );
+        assert_eq!(o.objective, Objective::Duration);
+        let case = o.problem.case_at(1, &o.start);
+        assert!(o.problem.scenario(&case).is_ok());
+        assert_eq!(
+            Objective::Cost {
+                per_hour: 100.0,
+                per_kwh: 0.5
+            }
+            .of(7200.0, 3.6e8),
+            250.0
+        );
+    }
+
+    #[test]
+    fn bad_optimisations_are_refused_at_their_line_and_field() {
+        for (text, line, field) in [
+            (
+                "scenario = \"reference\"\nobjective = \"speed\"\n",
+                2,
+                "objective",
+            ),
+            (
+                "scenario = \"reference\"\nobjective = \"cost\"\n",
+                2,
+                "objective",
+            ),
+            (
+                "scenario = \"reference\"\ncost = { per_hour = 1, per_kwh = 1 }\n",
+                2,
+                "cost",
+            ),
+            (
+                "scenario = \"reference\"\n[[variable]]\npath = \"friction.mu\"\nmin = 0.4\nmax = 0.5\n",
+                3,
+                "variable.start",
+            ),
+            (
+                "scenario = \"reference\"\n[[variable]]\npath = \"friction.mu\"\nmin = 0.4\nmax = 0.1\n",
+                5,
+                "variable.max",
+            ),
+            (
+                "scenario = \"reference\"\n[[variable]]\npath = \"job.reaming[0].advance\"\nmin = 0.1\nmax = 1\n",
+                3,
+                "variable.start",
+            ),
+            (
+                "scenario = \"reference\"\nmax_evaluations = 0\n",
+                2,
+                "max_evaluations",
+            ),
+            ("scenario = \"reference\"\n", 1, "variable"),
+        ] {
+            let e = refused(text);
+            assert_eq!((e.line, e.field.as_str()), (line, field), "{text}\n{e}");
+        }
+    }
+}
