@@ -323,14 +323,14 @@ fn resolve_parameter(src: &Source, raw: &Spanned<RawParameter>, random: bool) ->
         ));
     }
     let unit = p.unit.as_ref().map(|u| u.get_ref().trim().to_string());
-    if let (Some(u), Some(span)) = (&unit, p.unit.as_ref().map(Spanned::span)) {
-        if u.is_empty() {
-            return Err(at(
-                span,
-                "unit",
-                "an empty unit: leave `unit` out for plain numbers".into(),
-            ));
-        }
+    if let (Some(u), Some(span)) = (&unit, p.unit.as_ref().map(Spanned::span))
+        && u.is_empty()
+    {
+        return Err(at(
+            span,
+            "unit",
+            "an empty unit: leave `unit` out for plain numbers".into(),
+        ));
     }
     let given: Vec<(&str, std::ops::Range<usize>)> = [
         ("values", p.values.as_ref().map(Spanned::span)),
@@ -411,7 +411,7 @@ fn resolve_parameter(src: &Source, raw: &Spanned<RawParameter>, random: bool) ->
                         .into(),
                 ));
             }
-            if !(r.from.is_finite() && r.to.is_finite()) || !(2..=100_000).contains(&r.steps) {
+            if !(r.from.is_finite() && r.to.is_finite() && (2..=100_000).contains(&r.steps)) {
                 return Err(at(
                     span,
                     kind,

@@ -368,7 +368,9 @@ pub fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
 }
 
 /// How close the job came to each drive's and the pump's limit: the largest ratio of load to
-/// limit over its strokes (1 where the limit stopped it).
+/// limit over its strokes (1 where the limit stopped it). A step's load is its mean over the
+/// step (half a rod at most, [`crate::mission::Stepping`]); the job's own limit checks, which
+/// end it, are at each step's ends.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct LimitUse {
     /// Rotary torque over the torque its envelope gives at that speed.

@@ -303,7 +303,7 @@ fn csv_bytes(batch: &RecordBatch) -> Result<Vec<u8>> {
             .collect();
         w.write_record(&record)?;
     }
-    Ok(w.into_inner().map_err(|e| anyhow!("{e}"))?)
+    w.into_inner().map_err(|e| anyhow!("{e}"))
 }
 
 /// A progress bar on stderr, hidden when stderr is not a terminal or with `--quiet`.

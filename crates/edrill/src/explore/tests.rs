@@ -20,8 +20,8 @@ fn sample(d: &Distribution, sampling: Sampling, n: usize, seed: u64) -> Vec<f64>
 fn cases() -> Vec<(&'static str, Distribution, f64, f64, f64)> {
     let (a, c, b) = (1.0, 2.0, 5.0);
     let tri_var = (a * a + b * b + c * c - a * b - a * c - b * c) / 18.0;
-    let (m, s) = (10.0, 3.0);
-    let s2 = (s * s / (m * m) as f64).ln_1p();
+    let (m, s) = (10.0f64, 3.0f64);
+    let s2 = (s * s / (m * m)).ln_1p();
     let excess = (4.0 * s2).exp() + 2.0 * (3.0 * s2).exp() + 3.0 * (2.0 * s2).exp() - 6.0;
     vec![
         (
