@@ -700,6 +700,16 @@ impl Sweep {
         }
     }
 
+    /// How the cases were chosen, as the file writes it (`optimisation` for an optimisation's).
+    pub fn sampling_name(&self) -> &'static str {
+        match self.sampling {
+            Some(Sampling::Grid) => "grid",
+            Some(Sampling::Random) => "random",
+            Some(Sampling::LatinHypercube) => "latin-hypercube",
+            None => "optimisation",
+        }
+    }
+
     /// `path = value, …` of a case, for messages.
     pub fn describe(&self, case: &Case) -> String {
         self.parameters

@@ -253,9 +253,7 @@ fn batch(sweep: &Sweep, rows: &[Row], shard: (usize, usize)) -> Result<RecordBat
             rows.iter().map(|r| r.figures.energy_by_phase[k] / 3.6e6),
         )));
     }
-    let sampling = sweep
-        .sampling
-        .map_or("optimisation".into(), |s| format!("{s:?}"));
+    let sampling = sweep.sampling_name().to_string();
     let metadata = HashMap::from([
         ("edrill.sweep".to_string(), sweep.name.clone()),
         ("edrill.scenario".to_string(), sweep.base_name.clone()),
@@ -342,7 +340,7 @@ struct Distribution {
 struct Summary<'a> {
     sweep: &'a str,
     scenario: &'a str,
-    sampling: String,
+    sampling: &'static str,
     seed: u64,
     shard: String,
     cases: usize,
@@ -424,9 +422,7 @@ fn summary<'a>(
     Summary {
         sweep: &sweep.name,
         scenario: &sweep.base_name,
-        sampling: sweep
-            .sampling
-            .map_or("optimisation".into(), |s| format!("{s:?}")),
+        sampling: sweep.sampling_name(),
         seed: sweep.seed,
         shard: format!("{}/{}", shard.0, shard.1),
         cases: rows.len(),
