@@ -136,6 +136,12 @@ pub fn parse_str(
 
 /// Read and validate a scenario file.
 pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+    let (name, text) = read_text(path)?;
+    parse_str(&name, &text, path.parent())
+}
+
+/// A scenario's, sweep's or optimisation's file, whole and bounded: (name, text).
+pub(crate) fn read_text(path: &Path) -> Result<(String, String), ScenarioError> {
     let name = path.display().to_string();
     let whole = |message: String| ScenarioError {
         file: name.clone(),
@@ -162,7 +168,7 @@ pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
             ..whole("the file is not UTF-8 text: an invalid byte here".into())
         }
     })?;
-    parse_str(&name, &text, path.parent())
+    Ok((name, text))
 }
 
 #[cfg(test)]

@@ -110,7 +110,7 @@ type R<T> = Result<T, ScenarioError>;
 
 /// Read and validate an optimisation file.
 pub fn load(path: &Path) -> R<Optimization> {
-    let (name, text) = sweep::read(path)?;
+    let (name, text) = crate::read_text(path)?;
     parse(&name, &text, path.parent())
 }
 
@@ -177,18 +177,8 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Optimization>
             .filter(|n| (1..=100_000).contains(n))
             .ok_or_else(|| src.error(m.span(), "max_evaluations", "expected 1 to 100000"))?,
     };
-    let (base_name, base_text, base_dir) = sweep::base_scenario(&src, &raw.scenario, base_dir)?;
-    let base_scenario = crate::parse_str(&base_name, &base_text, base_dir.as_deref())?;
-    if base_scenario.job().is_none() {
-        return Err(src.error(
-            raw.scenario.span(),
-            "scenario",
-            format!("`{base_name}` has no [job] section: the optimiser runs the whole job"),
-        ));
-    }
-    let base: toml::Table = base_text
-        .parse()
-        .map_err(|e: toml::de::Error| src.from_toml(&e))?;
+    let (base_name, base, base_dir) =
+        sweep::base_scenario(&src, &raw.scenario, base_dir, "the optimiser")?;
     if raw.variables.is_empty() {
         return Err(src.error(
             0..0,

@@ -472,25 +472,8 @@ fn resolve_parameter(src: &Source, raw: &Spanned<RawParameter>, random: bool) ->
 
 /// Read and validate a sweep file: its base scenario, parameters and cases.
 pub fn load(path: &Path) -> R<Sweep> {
-    let (name, text) = read(path)?;
+    let (name, text) = crate::read_text(path)?;
     parse(&name, &text, path.parent())
-}
-
-/// A sweep's or an optimisation's file, whole: (name, text).
-pub(crate) fn read(path: &Path) -> R<(String, String)> {
-    let name = path.display().to_string();
-    let whole = |message: String| ScenarioError {
-        file: name.clone(),
-        line: 0,
-        column: 0,
-        field: String::new(),
-        message,
-    };
-    let bytes = limits::read_bounded(path)
-        .map_err(|e| whole(format!("cannot read the file: {e}")))?
-        .map_err(|max| whole(format!("the file is larger than {} MiB", max >> 20)))?;
-    let text = String::from_utf8(bytes).map_err(|_| whole("the file is not UTF-8 text".into()))?;
-    Ok((name, text))
 }
 
 /// Validate a sweep's text; `base_dir` resolves the base scenario's file.
@@ -521,19 +504,7 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Sweep> {
             return Err(src.error(s.span(), "seed", "a seed is a whole number ≥ 0".to_string()));
         }
     };
-    let (base_name, base_text, base_dir) = base_scenario(&src, &raw.scenario, base_dir)?;
-    // The base must be a valid scenario with a job by itself, its errors at its own lines.
-    let base_scenario = parse_str(&base_name, &base_text, base_dir.as_deref())?;
-    if base_scenario.job().is_none() {
-        return Err(src.error(
-            raw.scenario.span(),
-            "scenario",
-            format!("`{base_name}` has no [job] section: a sweep runs the whole job"),
-        ));
-    }
-    let base: toml::Table = base_text
-        .parse()
-        .map_err(|e: toml::de::Error| src.from_toml(&e))?;
+    let (base_name, base, base_dir) = base_scenario(&src, &raw.scenario, base_dir, "a sweep")?;
     if raw.parameters.is_empty() {
         return Err(src.error(
             0..0,
@@ -632,8 +603,30 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Sweep> {
     Ok(sweep)
 }
 
-/// The base scenario named by `scenario`: an embedded example, or a file beside the sweep.
+/// The base scenario named by `scenario` (an embedded example, or a file beside the sweep),
+/// validated with its job by itself (its errors at its own lines): (name, TOML, folder). `who`
+/// names the file's kind in the refusal of a base without a job.
 pub(crate) fn base_scenario(
+    src: &Source,
+    scenario: &Spanned<String>,
+    dir: Option<&Path>,
+    who: &str,
+) -> R<(String, toml::Table, Option<PathBuf>)> {
+    let (name, text, dir) = base_text(src, scenario, dir)?;
+    if parse_str(&name, &text, dir.as_deref())?.job().is_none() {
+        return Err(src.error(
+            scenario.span(),
+            "scenario",
+            format!("`{name}` has no [job] section: {who} runs the whole job"),
+        ));
+    }
+    let table = text
+        .parse()
+        .map_err(|e: toml::de::Error| src.from_toml(&e))?;
+    Ok((name, table, dir))
+}
+
+fn base_text(
     src: &Source,
     scenario: &Spanned<String>,
     dir: Option<&Path>,
