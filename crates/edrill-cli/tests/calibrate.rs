@@ -53,10 +53,12 @@ fn run_outs_power_csv_reads_as_a_log_equal_to_the_jobs_samples() {
     let e = edrill_scenario::example(edrill_scenario::DEFAULT_EXAMPLE).unwrap();
     let s = edrill_scenario::parse_str(e.name, e.text, None).unwrap();
     let mut pack = s.battery().unwrap();
-    let r = s.job().unwrap().simulate(Some(&mut pack)).unwrap();
+    let job = s.job().unwrap();
+    let r = job.simulate(Some(&mut pack)).unwrap();
     assert_eq!(log.len(), r.samples.len());
     let close = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs());
     for (i, p) in r.samples.iter().enumerate() {
+        let electrical = p.power.drive_inputs(&job.rig);
         assert_eq!(log.time[i], p.t, "t at {i}");
         assert_eq!(log.tool_position[i], p.tool_position);
         assert_eq!(log.rig_torque[i], p.rig_torque);
@@ -78,17 +80,17 @@ fn run_outs_power_csv_reads_as_a_log_equal_to_the_jobs_samples() {
             (
                 "rotary_power",
                 log.rotary_power.as_ref().unwrap()[i],
-                p.power.rotary,
+                electrical.rotary,
             ),
             (
                 "mast_power",
                 log.mast_power.as_ref().unwrap()[i],
-                p.power.mast,
+                electrical.mast,
             ),
             (
                 "pump_power",
                 log.pump_power.as_ref().unwrap()[i],
-                p.power.pump,
+                electrical.pump,
             ),
         ] {
             assert!(
@@ -158,6 +160,30 @@ fn the_jobs_own_ream_is_calibrated_back_to_its_scenario() {
     assert_eq!(v["layers"].as_array().unwrap().len(), 1, "{}", v["layers"]);
     assert_eq!(v["strokes"], 67);
     assert_eq!(v["rod_connections"], 66);
+    // The pump law (20 bar + 0.1 bar/m) within 0.5 % (the same half-rod-step offset: 0.1 bar/m
+    // over 0.75 m is 0.4 % of the base), and each drive's efficiency η_gb·η_m (the pump's with
+    // η_pump 0.85) to 1e-9: the job draws exactly output/η.
+    let named = |name: &str| {
+        p.iter()
+            .find(|r| r["name"] == name)
+            .unwrap_or_else(|| panic!("{name} in {p:?}"))["value"]
+            .as_f64()
+            .unwrap()
+    };
+    for (name, truth, tolerance) in [
+        ("base_pressure", 20e5, 5e-3),
+        ("pressure_per_metre", 0.1e5, 5e-3),
+        ("rotary_efficiency", 0.95 * 0.93, 1e-9),
+        ("mast_efficiency", 0.92 * 0.93, 1e-9),
+        ("pump_set_efficiency", 0.85 * 0.97 * 0.93, 1e-9),
+    ] {
+        let fitted = named(name);
+        assert!(
+            (fitted / truth - 1.0).abs() < tolerance,
+            "{name}: {fitted} against {truth}"
+        );
+    }
+    assert!(!v["pressure_residuals"].as_array().unwrap().is_empty());
     // The calibrated scenario holds the fitted values and validates.
     let written = edrill_scenario::load(&d.join("calibrated.toml")).unwrap();
     let mb = written.string.friction_factor() * written.string.lubrication_factor();
@@ -167,12 +193,27 @@ fn the_jobs_own_ream_is_calibrated_back_to_its_scenario() {
         (se_written / se - 1.0).abs() < 1e-5,
         "{se_written} against {se}"
     );
+    match written.rig.pressure {
+        edrill::hydraulics::PressureModel::Linear { base_pressure, .. } => {
+            assert!((base_pressure / named("base_pressure") - 1.0).abs() < 1e-6)
+        }
+        other => panic!("{other:?}"),
+    }
     let svg = std::fs::read_to_string(svg).unwrap();
     assert!(
-        svg.contains("<svg") && svg.contains("rig torque"),
+        svg.contains("<svg") && svg.contains("rig torque") && svg.contains("pump pressure"),
         "the SVG has its panels"
     );
 }
+
+/// The pump law's and the drives' parameters, fitted besides the cut's.
+const DRIVES: [&str; 5] = [
+    "base_pressure",
+    "pressure_per_metre",
+    "rotary_efficiency",
+    "mast_efficiency",
+    "pump_set_efficiency",
+];
 
 #[test]
 fn se_and_eta_together_are_reported_as_confounded() {
@@ -204,8 +245,18 @@ fn se_and_eta_together_are_reported_as_confounded() {
         "20",
         "--json",
     ]);
-    // The bootstrap's interval beside the covariance's, around the estimate.
+    // The bootstrap's interval beside the covariance's, around the estimate, for μ·β and the
+    // cut (the pump law and the efficiencies are linear fits: covariance intervals only).
     for p in v["parameters"].as_array().unwrap() {
+        let linear = p["name"].as_str().is_some_and(|n| {
+            n.ends_with("pressure")
+                || n.ends_with("efficiency") && n != "tool_efficiency"
+                || n == "pressure_per_metre"
+        });
+        if linear {
+            assert!(p.get("bootstrap_low_95").is_none(), "{p}");
+            continue;
+        }
         let (lo, hi) = (
             p["bootstrap_low_95"].as_f64().unwrap(),
             p["bootstrap_high_95"].as_f64().unwrap(),
@@ -223,6 +274,7 @@ fn se_and_eta_together_are_reported_as_confounded() {
         .unwrap()
         .iter()
         .map(|p| p["name"].as_str().unwrap())
+        .filter(|n| !DRIVES.contains(n))
         .collect();
     assert!(
         names

@@ -1,10 +1,13 @@
 //! A scenario rewritten with calibrated values: `[friction] mu`, `[soil] specific_energy`,
-//! `[tool] efficiency` replaced in the scenario's own text (its other lines and comments kept),
-//! then validated like any scenario.
+//! `[tool] efficiency`, the pump law's `[pump] base_pressure` and `pressure_per_metre`, and the
+//! mud's `[pump.circuit] plastic_viscosity` and `yield_point` replaced in the scenario's own text
+//! (its other lines and comments kept), then validated like any scenario.
 //!
 //! Each edited line carries a comment saying where its value came from. Left out: scenarios
-//! whose tables are written inline (`soil = { ... }`) or as dotted keys: the rewrite only knows
-//! `[table]` headers, and the validation refuses what it cannot place.
+//! whose tables are written inline (`soil = { ... }`, `circuit = { ... }`) or as dotted keys: the
+//! rewrite only knows `[table]` headers (a mud in an inline circuit is not written, and said so),
+//! and the validation refuses what it cannot place. The drives' efficiencies are not written:
+//! the drives are presets or inline tables.
 
 use crate::error::ScenarioError;
 use crate::{Scenario, parse_str};
@@ -19,6 +22,10 @@ pub struct Calibrated {
     pub specific_energy: Option<f64>,
     /// The tool's constant efficiency.
     pub efficiency: Option<f64>,
+    /// The paper's pump law: the base pressure, Pa, and the loss per metre, Pa/m.
+    pub pump_law: Option<(f64, f64)>,
+    /// The mud's plastic viscosity, Pa·s, and yield point, Pa, each where fitted (circuit model).
+    pub mud: (Option<f64>, Option<f64>),
     /// Where the values come from, for the comments (e.g. the log's name).
     pub source: String,
 }
@@ -68,13 +75,13 @@ fn set(text: &str, table: &str, name: &str, value: &str, note: &str) -> String {
 }
 
 /// The scenario `text` (named `name`, files relative to `base_dir`) with `values` written in,
-/// validated; returns the new text and its scenario.
+/// validated; returns the new text, its scenario, and what could not be written.
 pub fn rewrite(
     name: &str,
     text: &str,
     base_dir: Option<&Path>,
     values: &Calibrated,
-) -> Result<(String, Scenario), ScenarioError> {
+) -> Result<(String, Scenario, Vec<String>), ScenarioError> {
     let original = parse_str(name, text, base_dir)?;
     let note = format!("calibrated from {}", values.source);
     let mut out = text.to_string();
@@ -100,8 +107,41 @@ pub fn rewrite(
     if let Some(eta) = values.efficiency {
         out = set(&out, "tool", "efficiency", &format!("{eta:.6}"), &note);
     }
+    if let Some((base, per_metre)) = values.pump_law {
+        let bar = |p: f64| format!("\"{:.6} bar\"", p / 1e5);
+        out = set(&out, "pump", "base_pressure", &bar(base), &note);
+        let per_metre = format!("\"{:.8} bar/m\"", per_metre / 1e5);
+        out = set(&out, "pump", "pressure_per_metre", &per_metre, &note);
+    }
+    let mut left_out = Vec::new();
+    if let (None, None) = values.mud {
+    } else if out
+        .lines()
+        .any(|l| header(l).as_deref() == Some("pump.circuit"))
+    {
+        if let Some(mu) = values.mud.0 {
+            let cp = format!("\"{:.6} cP\"", mu * 1e3);
+            out = set(&out, "pump.circuit", "plastic_viscosity", &cp, &note);
+        }
+        if let Some(tau) = values.mud.1 {
+            let pa = format!("\"{tau:.6} Pa\"");
+            out = set(&out, "pump.circuit", "yield_point", &pa, &note);
+        }
+    } else {
+        left_out.push(format!(
+            "the mud is not written: the scenario's circuit is not a [pump.circuit] table (write{}{} in it)",
+            values
+                .mud
+                .0
+                .map_or(String::new(), |mu| format!(" plastic_viscosity = \"{:.4} cP\"", mu * 1e3)),
+            values
+                .mud
+                .1
+                .map_or(String::new(), |tau| format!(" yield_point = \"{tau:.4} Pa\"")),
+        ));
+    }
     let scenario = parse_str(name, &out, base_dir)?;
-    Ok((out, scenario))
+    Ok((out, scenario, left_out))
 }
 
 #[cfg(test)]
@@ -113,7 +153,7 @@ mod tests {
     #[test]
     fn calibrated_values_replace_the_scenarios_and_validate() {
         // μ·β and SE read back within the written digits (1e-6 relative); the other lines kept.
-        let (text, s) = rewrite(
+        let (text, s, left_out) = rewrite(
             "reference.toml",
             REFERENCE,
             None,
@@ -121,10 +161,29 @@ mod tests {
                 mu_beta: Some(0.1234),
                 specific_energy: Some(12.5 * 3.6e6),
                 efficiency: Some(0.4),
+                pump_law: Some((18.5e5, 0.0123e5)),
+                mud: (None, None),
                 source: "log.csv".into(),
             },
         )
         .unwrap();
+        assert!(left_out.is_empty());
+        match s.rig.pressure {
+            edrill::hydraulics::PressureModel::Linear {
+                base_pressure,
+                loss_per_metre,
+            } => {
+                assert!(
+                    (base_pressure / 18.5e5 - 1.0).abs() < 1e-6,
+                    "{base_pressure}"
+                );
+                assert!(
+                    (loss_per_metre / 0.0123e5 - 1.0).abs() < 1e-6,
+                    "{loss_per_metre}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
         let mb = s.string.friction_factor() * s.string.lubrication_factor();
         assert!((mb / 0.1234 - 1.0).abs() < 1e-6, "{mb}");
         assert!((s.soil.as_ref().unwrap().specific_energy / (12.5 * 3.6e6) - 1.0).abs() < 1e-6);
@@ -135,6 +194,51 @@ mod tests {
             text.matches("specific_energy = ").count(),
             REFERENCE.matches("specific_energy = ").count()
         );
+    }
+
+    #[test]
+    fn the_mud_is_written_into_a_circuit_table_and_left_out_of_an_inline_one() {
+        let circuit = "hole_diameter = \"200 mm\"\nnozzle_area = \"2 cm2\"\nrheology = \"bingham\"\nplastic_viscosity = \"15 cP\"\nyield_point = \"10 Pa\"\nsurface_loss = \"2 bar\"";
+        let linear: String = REFERENCE
+            .lines()
+            .filter(|l| !l.starts_with("base_pressure") && !l.starts_with("pressure_per_metre"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let table = format!("{linear}\n[pump.circuit]\n{circuit}\n");
+        let inline = linear.replace(
+            "[pump]",
+            &format!("[pump]\ncircuit = {{ {} }}", circuit.replace('\n', ", ")),
+        );
+        let values = Calibrated {
+            mud: (Some(0.0213), Some(7.5)),
+            source: "log.csv".into(),
+            ..Default::default()
+        };
+        let mud = |s: &Scenario| match s.rig.pressure {
+            edrill::hydraulics::PressureModel::Circuit { fluid, .. } => fluid.rheology,
+            other => panic!("{other:?}"),
+        };
+        let (_, s, left_out) = rewrite("t.toml", &table, None, &values).unwrap();
+        assert!(left_out.is_empty(), "{left_out:?}");
+        let edrill::hydraulics::Rheology::Bingham {
+            plastic_viscosity,
+            yield_point,
+        } = mud(&s)
+        else {
+            panic!()
+        };
+        assert!((plastic_viscosity / 0.0213 - 1.0).abs() < 1e-6);
+        assert!((yield_point / 7.5 - 1.0).abs() < 1e-6);
+        let (text, s, left_out) = rewrite("t.toml", &inline, None, &values).unwrap();
+        assert_eq!(text, inline);
+        assert!(
+            left_out[0].contains("plastic_viscosity = \"21.3000 cP\""),
+            "{left_out:?}"
+        );
+        assert!(matches!(
+            mud(&s),
+            edrill::hydraulics::Rheology::Bingham { yield_point, .. } if yield_point == 10.0
+        ));
     }
 
     #[test]

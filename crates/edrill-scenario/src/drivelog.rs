@@ -5,7 +5,8 @@
 //! comments and blank lines allowed. A column is a channel when its name is the channel's
 //! (or an alias's) followed by its unit: `t_s`, `tool_position_m`, `rotary_speed_rpm`,
 //! `rig_torque_nm`, `rig_force_kn`, `axial_speed_m_per_min`, `pump_pressure_bar`,
-//! `flow_l_per_min`, `rotary_kw` (an `_per_` is a `/`, other `_` separate unit symbols), or
+//! `flow_l_per_min`, `rotary_electrical_kw` (the drive's electrical input; an `_per_` is a `/`, other `_`
+//! separate unit symbols), or
 //! `rig_torque [kN m]`, `rig_torque (kN m)`. Other columns are ignored, so `edrill run --out`'s
 //! `power.csv` reads as a log. An empty cell is not measured (NaN).
 //!
@@ -132,25 +133,25 @@ const CHANNELS: &[ChannelDef] = &[
         key: "rotary_power",
         dimension: Dimension::POWER,
         required: false,
-        names: &["rotary_power", "rotary"],
+        names: &["rotary_power", "rotary_electrical"],
         mnemonics: &["ROTARY_POWER", "PROT"],
-        example: "rotary_kw",
+        example: "rotary_electrical_kw",
     },
     ChannelDef {
         key: "mast_power",
         dimension: Dimension::POWER,
         required: false,
-        names: &["mast_power", "mast"],
+        names: &["mast_power", "mast_electrical"],
         mnemonics: &["MAST_POWER", "PMST"],
-        example: "mast_kw",
+        example: "mast_electrical_kw",
     },
     ChannelDef {
         key: "pump_power",
         dimension: Dimension::POWER,
         required: false,
-        names: &["pump_power", "pump"],
+        names: &["pump_power", "pump_electrical"],
         mnemonics: &["PUMP_POWER", "PPMP"],
-        example: "pump_kw",
+        example: "pump_electrical_kw",
     },
 ];
 

@@ -1,13 +1,16 @@
-//! `edrill calibrate LOG --scenario FILE`: the soil's SE per layer and the wall friction μ·β
-//! fitted to a drive log through the scenario's models, with 95 % intervals.
+//! `edrill calibrate LOG --scenario FILE`: the soil's SE per layer, the wall friction μ·β, the
+//! pump law and the drive efficiencies fitted to a drive log through the scenario's models, with
+//! 95 % intervals.
 
 use crate::output::{print_json, write_file};
-use crate::plot::{Drawing, Figure, Panel, Series};
+use crate::plot::{Figure, Panel, Series};
 use anyhow::{Context, Result, anyhow, bail};
 use edrill::calibrate::{
-    Calibration, CalibrationInput, CutUnknowns, FitOptions, ParameterKind, SampleKind, calibrate,
+    Calibration, CalibrationInput, CutUnknowns, DriveCalibration, FitOptions, Parameter,
+    ParameterKind, SampleKind, calibrate, calibrate_drives,
 };
 use edrill::cutting::ToolEfficiency;
+use edrill::hydraulics::PressureModel;
 use edrill::units::{Dimension, parse_as};
 use serde::Serialize;
 use std::io::Write;
@@ -34,8 +37,12 @@ rig_torque_nm, rig_force_kn, optional axial_speed_m_per_min, pump_pressure_bar, 
 flow_l_per_min, rotary_kw ...; `edrill run --out`'s power.csv reads as one) or LAS 2.0 (.las). \
 --mapping names a rig's own columns in a [log] section. One log is one pass (a pilot, or a ream). \
 The fit: torque & drag with the scenario's string and bore, the paper's cut at the set thrust; \
-Gauss-Newton (argmin), intervals from s²(JᵀWJ)⁻¹ and Student t.\n\n\
---svg: measured and fitted rig torque and rig force against the tool position (cutting samples).")]
+Gauss-Newton (argmin), intervals from s²(JᵀWJ)⁻¹ and Student t. Where the log has them, the \
+pump law (the scenario's form: base + per metre, or a Bingham mud's PV and YP through the \
+circuit) is fitted to the pump's steady states, and each drive's efficiency to its electrical \
+power (rotary_electrical_kw, mast_electrical_kw, pump_electrical_kw).\n\n\
+--svg: measured and fitted rig torque and rig force against the tool position (cutting samples), \
+and the pump pressure (steady states).")]
 pub struct Args {
     /// The drive log (CSV or LAS 2.0).
     pub log: PathBuf,
@@ -87,20 +94,26 @@ pub struct Args {
     /// Print a JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
-    /// Write the scenario with the fitted μ·β (μ = μ·β/β, β kept) and SE (or η) in place.
+    /// Write the scenario with the fitted μ·β (μ = μ·β/β, β kept), SE (or η) and pump law in
+    /// place.
     #[arg(long, value_name = "FILE")]
     pub write_scenario: Option<PathBuf>,
-    /// Plot measured against fitted torque and force along the bore as SVG.
+    /// Plot measured against fitted torque, force and pump pressure along the bore as SVG.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// The same plot as PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
 }
 
 /// A fitted parameter as `--json` prints it.
 #[derive(Serialize)]
 pub struct ParameterRow {
-    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`.
+    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`, `base_pressure`,
+    /// `pressure_per_metre`, `plastic_viscosity`, `yield_point`, `rotary_efficiency`,
+    /// `mast_efficiency`, `pump_set_efficiency`.
     pub name: String,
-    /// SI unit of the value: `1` or `Pa`.
+    /// SI unit of the value: `1`, `Pa`, `Pa/m` or `Pa s`.
     pub unit: &'static str,
     pub value: f64,
     pub standard_error: f64,
@@ -134,15 +147,19 @@ pub struct Report {
     pub pump_steady_states: usize,
     pub torque_noise_nm: f64,
     pub force_noise_n: f64,
+    /// Noise of the pump pressure from the pump law's residuals, Pa.
+    pub pressure_noise_pa: Option<f64>,
     pub residual_variance: f64,
     pub degrees_of_freedom: usize,
     pub confounded: Vec<(String, String)>,
     pub warnings: Vec<String>,
     /// Each fitted sample: logged and fitted torque (N·m) and force (N).
     pub residuals: Vec<edrill::calibrate::Residual>,
+    /// Each steady-state sample of the pump law: logged and fitted pressure (Pa).
+    pub pressure_residuals: Vec<edrill::calibrate::PressureResidual>,
 }
 
-fn report(log: &str, scenario: &str, n: usize, c: &Calibration) -> Report {
+fn report(log: &str, scenario: &str, n: usize, c: &Calibration, d: &DriveCalibration) -> Report {
     let seg = &c.segmentation;
     Report {
         log: log.to_string(),
@@ -150,12 +167,10 @@ fn report(log: &str, scenario: &str, n: usize, c: &Calibration) -> Report {
         parameters: c
             .parameters
             .iter()
+            .chain(&d.parameters)
             .map(|p| ParameterRow {
                 name: p.kind.name(),
-                unit: match p.kind {
-                    ParameterKind::WallFriction | ParameterKind::Efficiency => "1",
-                    _ => "Pa",
-                },
+                unit: p.kind.unit(),
                 value: p.value,
                 standard_error: p.standard_error,
                 low_95: p.low,
@@ -176,16 +191,19 @@ fn report(log: &str, scenario: &str, n: usize, c: &Calibration) -> Report {
         pump_steady_states: seg.pump_steady.len(),
         torque_noise_nm: c.torque_noise,
         force_noise_n: c.force_noise,
+        pressure_noise_pa: d.pressure_noise,
         residual_variance: c.residual_variance,
         degrees_of_freedom: c.degrees_of_freedom,
-        confounded: c.confounded.clone(),
-        warnings: c.warnings.clone(),
+        confounded: c.confounded.iter().chain(&d.confounded).cloned().collect(),
+        warnings: c.warnings.iter().chain(&d.warnings).cloned().collect(),
         residuals: c.residuals.clone(),
+        pressure_residuals: d.pressure_residuals.clone(),
     }
 }
 
-/// Measured against fitted rig torque and force along the bore, cutting samples.
-fn figure(c: &Calibration, name: &str) -> Figure {
+/// Measured against fitted rig torque and force along the bore (cutting samples), and the pump
+/// pressure (steady states) where the pump law was fitted.
+fn figure(c: &Calibration, d: &DriveCalibration, name: &str) -> Figure {
     let cut: Vec<_> = c
         .residuals
         .iter()
@@ -195,26 +213,51 @@ fn figure(c: &Calibration, name: &str) -> Figure {
         label: label.into(),
         points: cut.iter().map(|r| (r.s, f(r))).collect(),
     };
-    Figure::new(
-        format!("Calibration: {name}"),
-        "tool position [m]",
-        vec![
-            Panel {
-                y_label: "rig torque [kN m]".into(),
-                series: vec![
-                    line("logged", &|r| r.torque / 1e3),
-                    line("fitted", &|r| r.fitted_torque / 1e3),
-                ],
-            },
-            Panel {
-                y_label: "rig force [kN]".into(),
-                series: vec![
-                    line("logged", &|r| r.force / 1e3),
-                    line("fitted", &|r| r.fitted_force / 1e3),
-                ],
-            },
-        ],
-    )
+    let mut panels = vec![
+        Panel {
+            y_label: "rig torque [kN m]".into(),
+            series: vec![
+                line("logged", &|r| r.torque / 1e3),
+                line("fitted", &|r| r.fitted_torque / 1e3),
+            ],
+        },
+        Panel {
+            y_label: "rig force [kN]".into(),
+            series: vec![
+                line("logged", &|r| r.force / 1e3),
+                line("fitted", &|r| r.fitted_force / 1e3),
+            ],
+        },
+    ];
+    if !d.pressure_residuals.is_empty() {
+        let line = |label: &str, f: &dyn Fn(&edrill::calibrate::PressureResidual) -> f64| Series {
+            label: label.into(),
+            points: d.pressure_residuals.iter().map(|r| (r.s, f(r))).collect(),
+        };
+        panels.push(Panel {
+            y_label: "pump pressure [bar]".into(),
+            series: vec![
+                line("logged", &|r| r.pressure / 1e5),
+                line("fitted", &|r| r.fitted_pressure / 1e5),
+            ],
+        });
+    }
+    Figure::new(format!("Calibration: {name}"), "tool position [m]", panels)
+}
+
+/// How the summary shows a parameter: the factor from SI and the unit.
+fn shown_unit(kind: ParameterKind) -> (f64, &'static str) {
+    match kind {
+        ParameterKind::SpecificEnergyOverEfficiency { .. }
+        | ParameterKind::SpecificEnergy { .. } => (3.6e6, " kWh/m3"),
+        ParameterKind::BasePressure => (1e5, " bar"),
+        ParameterKind::PressurePerMetre => (1e5, " bar/m"),
+        ParameterKind::PlasticViscosity => (1e-3, " cP"),
+        ParameterKind::YieldPoint => (1.0, " Pa"),
+        ParameterKind::WallFriction
+        | ParameterKind::Efficiency
+        | ParameterKind::DriveEfficiency { .. } => (1.0, ""),
+    }
 }
 
 /// Today's date (UTC) as `YYYY-MM-DD` (Hinnant's civil-from-days).
@@ -239,6 +282,7 @@ fn write_scenario(
     args: &Args,
     s: &edrill_scenario::Scenario,
     c: &Calibration,
+    d: &DriveCalibration,
     shown: &str,
     path: &std::path::Path,
 ) -> Result<()> {
@@ -285,18 +329,44 @@ fn write_scenario(
             c.layers.layers.len()
         );
     }
+    let mut mud = (None, None);
+    let pump_law = match d.pressure_model {
+        Some(PressureModel::Linear {
+            base_pressure,
+            loss_per_metre,
+        }) => Some((base_pressure, loss_per_metre)),
+        Some(PressureModel::Circuit { .. }) => {
+            let value = |k| d.parameter(k).map(|p: &Parameter| p.value);
+            mud = (
+                value(ParameterKind::PlasticViscosity),
+                value(ParameterKind::YieldPoint),
+            );
+            None
+        }
+        None => None,
+    };
     let values = edrill_scenario::calibrated::Calibrated {
         mu_beta: c.parameter(ParameterKind::WallFriction).map(|p| p.value),
         specific_energy,
         efficiency: c.parameter(ParameterKind::Efficiency).map(|p| p.value),
+        pump_law,
+        mud,
         source,
     };
-    let (out, _) = edrill_scenario::calibrated::rewrite(
+    let (out, _, left_out) = edrill_scenario::calibrated::rewrite(
         &args.scenario.display().to_string(),
         &text,
         args.scenario.parent(),
         &values,
     )?;
+    for note in left_out {
+        eprintln!("warning: {note}");
+    }
+    if !d.efficiency_samples.is_empty() {
+        eprintln!(
+            "warning: the drives' efficiencies are reported, not written: the scenario's drives are presets or inline tables"
+        );
+    }
     write_file(path, |w| Ok(w.write_all(out.as_bytes())?))
 }
 
@@ -359,6 +429,8 @@ pub fn run(args: &Args) -> Result<()> {
     let options = FitOptions::default();
     let c =
         calibrate(&log, &input, &options).map_err(|e| anyhow!("{}: {e}", args.log.display()))?;
+    let drives = calibrate_drives(&log, &c.segmentation, &s.rig.pressure)
+        .map_err(|e| anyhow!("{}: the pump law and the drives: {e}", args.log.display()))?;
     let boot = match args.bootstrap {
         Some(n) => Some(
             edrill::calibrate::bootstrap(&log, &input, &options, &c, n, args.seed)
@@ -367,14 +439,18 @@ pub fn run(args: &Args) -> Result<()> {
         None => None,
     };
     let shown = args.log.display().to_string();
-    if let Some(path) = &args.svg {
-        let svg = figure(&c, &shown).svg()?;
-        write_file(path, |w| Ok(w.write_all(svg.as_bytes())?))?;
+    let plots = crate::output::Outputs {
+        svg: args.svg.clone(),
+        png: args.png.clone(),
+        ..Default::default()
+    };
+    if plots.wants_figure() {
+        plots.write_figure(&figure(&c, &drives, &shown))?;
     }
     if let Some(path) = &args.write_scenario {
-        write_scenario(args, &s, &c, &shown, path)?;
+        write_scenario(args, &s, &c, &drives, &shown, path)?;
     }
-    let mut r = report(&shown, &s.name, log.len(), &c);
+    let mut r = report(&shown, &s.name, log.len(), &c, &drives);
     if let Some(b) = &boot {
         for (row, bi) in r.parameters.iter_mut().zip(b) {
             row.bootstrap_low_95 = Some(bi.low);
@@ -429,8 +505,15 @@ pub fn run(args: &Args) -> Result<()> {
     )?;
     writeln!(
         out,
-        "  noise: torque {:.1} N m, force {:.0} N; s² = {:.3} on {} degrees of freedom",
-        r.torque_noise_nm, r.force_noise_n, r.residual_variance, r.degrees_of_freedom
+        "  noise: torque {:.1} N m, force {:.0} N{}; s² = {:.3} on {} degrees of freedom",
+        r.torque_noise_nm,
+        r.force_noise_n,
+        r.pressure_noise_pa.map_or(String::new(), |p| format!(
+            ", pump pressure {:.3} bar",
+            p / 1e5
+        )),
+        r.residual_variance,
+        r.degrees_of_freedom
     )?;
     writeln!(out)?;
     writeln!(
@@ -438,16 +521,16 @@ pub fn run(args: &Args) -> Result<()> {
         "  {:<20} {:>14} {:>30}",
         "parameter", "value", "95 % interval"
     )?;
-    for (p, row) in c.parameters.iter().zip(&r.parameters) {
-        let (v, lo, hi, unit) = match p.kind {
-            ParameterKind::WallFriction | ParameterKind::Efficiency => (p.value, p.low, p.high, ""),
-            _ => (p.value / 3.6e6, p.low / 3.6e6, p.high / 3.6e6, " kWh/m3"),
-        };
+    for (p, row) in c
+        .parameters
+        .iter()
+        .chain(&drives.parameters)
+        .zip(&r.parameters)
+    {
+        let (f, unit) = shown_unit(p.kind);
+        let (v, lo, hi) = (p.value / f, p.low / f, p.high / f);
         let boot = match (row.bootstrap_low_95, row.bootstrap_high_95) {
-            (Some(l), Some(h)) => {
-                let f = if unit.is_empty() { 1.0 } else { 3.6e6 };
-                format!("   bootstrap [{:.4}, {:.4}]", l / f, h / f)
-            }
+            (Some(l), Some(h)) => format!("   bootstrap [{:.4}, {:.4}]", l / f, h / f),
             _ => String::new(),
         };
         writeln!(

@@ -106,6 +106,9 @@ struct PowerRow {
     rotary_kw: f64,
     mast_kw: f64,
     pump_kw: f64,
+    rotary_electrical_kw: f64,
+    mast_electrical_kw: f64,
+    pump_electrical_kw: f64,
     traction_kw: f64,
     auxiliaries_kw: f64,
     drive_losses_kw: f64,
@@ -183,10 +186,10 @@ pub fn run(args: &Args) -> Result<()> {
     for w in super::frac_out::warnings(&s) {
         eprintln!("warning: {w}");
     }
-    let (_, r) = simulate_quiet(&s, args.quiet)?;
+    let (job, r) = simulate_quiet(&s, args.quiet)?;
     let report = summary(&s, &r);
     if let Some(dir) = &args.out {
-        write_outputs(dir, &s.name, &r, &report, args.png)?;
+        write_outputs(dir, &s.name, &job.rig, &r, &report, args.png)?;
     }
     if args.json {
         return print_json(&report);
@@ -274,12 +277,20 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-fn write_outputs(dir: &Path, name: &str, r: &JobResult, report: &Report, png: bool) -> Result<()> {
+fn write_outputs(
+    dir: &Path,
+    name: &str,
+    rig: &edrill::rig::Rig,
+    r: &JobResult,
+    report: &Report,
+    png: bool,
+) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let rows: Vec<PowerRow> = r
         .samples
         .iter()
-        .map(|s| PowerRow {
+        .map(|s| (s, s.power.drive_inputs(rig)))
+        .map(|(s, inputs)| PowerRow {
             t_s: s.t,
             phase: kebab(&r.plan[s.phase]),
             activity: kebab(&s.activity),
@@ -294,6 +305,9 @@ fn write_outputs(dir: &Path, name: &str, r: &JobResult, report: &Report, png: bo
             rotary_kw: s.power.rotary / 1e3,
             mast_kw: s.power.mast / 1e3,
             pump_kw: s.power.pump / 1e3,
+            rotary_electrical_kw: inputs.rotary / 1e3,
+            mast_electrical_kw: inputs.mast / 1e3,
+            pump_electrical_kw: inputs.pump / 1e3,
             traction_kw: s.power.traction / 1e3,
             auxiliaries_kw: s.power.auxiliaries / 1e3,
             drive_losses_kw: s.power.drive_losses / 1e3,

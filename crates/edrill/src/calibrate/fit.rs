@@ -132,11 +132,38 @@ pub enum ParameterKind {
     },
     /// η_tool, with SE given.
     Efficiency,
+    /// The paper's pump law: the pressure with no rods in the hole, Pa.
+    BasePressure,
+    /// The paper's pump law: the pressure added per metre of rods in the hole, Pa/m.
+    PressurePerMetre,
+    /// The drilling fluid's plastic viscosity μ_p (Bingham, through the circuit model), Pa·s.
+    PlasticViscosity,
+    /// The drilling fluid's yield point τ_y (Bingham, through the circuit model), Pa.
+    YieldPoint,
+    /// A drive's efficiency from electrical input to mechanical (or hydraulic) output.
+    DriveEfficiency {
+        /// Which drive.
+        drive: DriveKind,
+    },
+}
+
+/// A drive whose electrical power a log may record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriveKind {
+    /// The rotary: `η_gb·η_m` from electrical power to `T·ω`.
+    Rotary,
+    /// The mast: `η_gb·η_m` from electrical power to `F·v`.
+    Mast,
+    /// The pump and its drive together: `η_pump·η_gb·η_m` from electrical power to `Q·Δp`
+    /// (the log cannot tell the pump's efficiency from its drive's).
+    Pump,
 }
 
 impl ParameterKind {
     /// A name for summaries and keys: `mu_beta`, `se_over_eta[0]`, `specific_energy[1]`,
-    /// `tool_efficiency`.
+    /// `tool_efficiency`, `base_pressure`, `pressure_per_metre`, `plastic_viscosity`,
+    /// `yield_point`, `rotary_efficiency`, `mast_efficiency`, `pump_set_efficiency`.
     pub fn name(&self) -> String {
         match self {
             ParameterKind::WallFriction => "mu_beta".into(),
@@ -145,6 +172,30 @@ impl ParameterKind {
             }
             ParameterKind::SpecificEnergy { layer } => format!("specific_energy[{layer}]"),
             ParameterKind::Efficiency => "tool_efficiency".into(),
+            ParameterKind::BasePressure => "base_pressure".into(),
+            ParameterKind::PressurePerMetre => "pressure_per_metre".into(),
+            ParameterKind::PlasticViscosity => "plastic_viscosity".into(),
+            ParameterKind::YieldPoint => "yield_point".into(),
+            ParameterKind::DriveEfficiency { drive } => match drive {
+                DriveKind::Rotary => "rotary_efficiency".into(),
+                DriveKind::Mast => "mast_efficiency".into(),
+                DriveKind::Pump => "pump_set_efficiency".into(),
+            },
+        }
+    }
+
+    /// The SI unit of its value: `1`, `Pa`, `Pa/m` or `Pa s`.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            ParameterKind::WallFriction
+            | ParameterKind::Efficiency
+            | ParameterKind::DriveEfficiency { .. } => "1",
+            ParameterKind::SpecificEnergyOverEfficiency { .. }
+            | ParameterKind::SpecificEnergy { .. }
+            | ParameterKind::BasePressure
+            | ParameterKind::YieldPoint => "Pa",
+            ParameterKind::PressurePerMetre => "Pa/m",
+            ParameterKind::PlasticViscosity => "Pa s",
         }
     }
 }
@@ -165,6 +216,17 @@ pub struct Parameter {
 }
 
 impl Parameter {
+    /// `value ± t·standard_error`.
+    pub fn new(kind: ParameterKind, value: f64, standard_error: f64, t: f64) -> Self {
+        Self {
+            kind,
+            value,
+            standard_error,
+            low: value - t * standard_error,
+            high: value + t * standard_error,
+        }
+    }
+
     /// Whether `x` lies in the 95 % interval.
     pub fn covers(&self, x: f64) -> bool {
         self.low <= x && x <= self.high
@@ -465,6 +527,37 @@ fn solve<'a>(
     Ok((p, model))
 }
 
+/// The spread of a least-squares fit: the covariance `s²(JᵀWJ)⁻¹`, `s²`, the degrees of
+/// freedom and the Student t quantile of a 95 % interval.
+pub(crate) struct Spread {
+    pub cov: DMatrix<f64>,
+    pub s2: f64,
+    pub dof: usize,
+    pub t: f64,
+}
+
+/// The [`Spread`] of a fit from its Jacobian `j` (weighted residuals in the physical
+/// parameters, `n × p`) and its weighted residuals `r` at the optimum.
+pub(crate) fn spread(j: &DMatrix<f64>, r: &[f64]) -> Result<Spread, CalibrationError> {
+    let (n, p) = j.shape();
+    if n <= p {
+        return Err(CalibrationError::TooFewSamples {
+            samples: n,
+            parameters: p,
+        });
+    }
+    let dof = n - p;
+    let s2 = r.iter().map(|v| v * v).sum::<f64>() / dof as f64;
+    let cov = (j.transpose() * j)
+        .try_inverse()
+        .ok_or_else(|| CalibrationError::NotConverged("JᵀWJ is singular".into()))?
+        * s2;
+    let t = StudentsT::new(0.0, 1.0, dof as f64)
+        .map_err(|e| CalibrationError::NotConverged(e.to_string()))?
+        .inverse_cdf(0.975);
+    Ok(Spread { cov, s2, dof, t })
+}
+
 /// Fit `log` through the models of `input` (see [`crate::calibrate`]).
 pub fn calibrate(
     log: &DriveLog,
@@ -745,17 +838,7 @@ pub fn calibrate(
     for (c, s) in m.scale.iter().enumerate() {
         j.column_mut(c).scale_mut(1.0 / s);
     }
-    let n = r.len();
-    let dof = n - n_par;
-    let s2 = r.iter().map(|v| v * v).sum::<f64>() / dof as f64;
-    let jtj = j.transpose() * &j;
-    let cov = jtj
-        .try_inverse()
-        .ok_or_else(|| CalibrationError::NotConverged("JᵀWJ is singular".into()))?
-        * s2;
-    let t = StudentsT::new(0.0, 1.0, dof as f64)
-        .map_err(|e| CalibrationError::NotConverged(e.to_string()))?
-        .inverse_cdf(0.975);
+    let Spread { cov, s2, dof, t } = spread(&j, &r)?;
     let kind_of = |i: usize| match (i, mode) {
         (0, _) => ParameterKind::WallFriction,
         (i, Mode::Both) if i == n_par - 1 => ParameterKind::Efficiency,
@@ -765,16 +848,7 @@ pub fn calibrate(
         _ => ParameterKind::SpecificEnergyOverEfficiency { layer: i - 1 },
     };
     let parameters: Vec<Parameter> = (0..n_par)
-        .map(|i| {
-            let se = cov[(i, i)].max(0.0).sqrt();
-            Parameter {
-                kind: kind_of(i),
-                value: p[i],
-                standard_error: se,
-                low: p[i] - t * se,
-                high: p[i] + t * se,
-            }
-        })
+        .map(|i| Parameter::new(kind_of(i), p[i], cov[(i, i)].max(0.0).sqrt(), t))
         .collect();
     let correlation: Vec<Vec<f64>> = (0..n_par)
         .map(|a| {

@@ -1,5 +1,6 @@
-//! Calibration from drive logs: the soil's specific energy per layer and the wall friction,
-//! fitted to what the rig's drives record (paper section 2.4), each with a 95 % interval.
+//! Calibration from drive logs: the soil's specific energy per layer, the wall friction, the pump
+//! law and the drive efficiencies, fitted to what the rig's drives record (paper section 2.4),
+//! each with a 95 % interval.
 //!
 //! A [`DriveLog`] is the rig's record in SI: time, tool position, rotary speed, rig torque and
 //! rig force, and optionally axial speed, pump pressure and flow and electrical power per drive
@@ -38,12 +39,17 @@
 //! law the rotary's share alone, a proxy) against the tool position, split by binary segmentation (the exact least-squares two-segment split of each
 //! piece, kept while it lowers the BIC).
 //!
+//! **The pump law and the drive efficiencies** ([`drives`]): the scenario's pump law (the paper's
+//! base + per metre, or a Bingham mud's μ_p and τ_y through the circuit model) fitted to the
+//! pump's steady states, and each drive's efficiency to its logged electrical power; fitted
+//! apart from the above (they share no parameter with it).
+//!
 //! Left out: a thrust inferred from the mast force (the paper law's is given), static friction of still
-//! samples, the pump law and the drive efficiencies (the log's pressure, flow and electrical power
-//! are read but not fitted), and the layer boundaries' own uncertainty (the fit takes them as
+//! samples, and the layer boundaries' own uncertainty (the fit takes them as
 //! found). [`bootstrap`] gives percentile intervals from a residual bootstrap besides the
 //! covariance's.
 
+pub mod drives;
 pub mod fit;
 pub mod layers;
 pub mod segment;
@@ -52,9 +58,10 @@ pub mod synthetic;
 #[cfg(test)]
 mod tests;
 
+pub use drives::{DriveCalibration, PressureResidual, calibrate_drives};
 pub use fit::{
-    BootstrapInterval, Calibration, CalibrationError, CalibrationInput, CutUnknowns, FitOptions,
-    Parameter, ParameterKind, Residual, bootstrap, calibrate,
+    BootstrapInterval, Calibration, CalibrationError, CalibrationInput, CutUnknowns, DriveKind,
+    FitOptions, Parameter, ParameterKind, Residual, bootstrap, calibrate,
 };
 pub use layers::{ChangePoints, Layer, find_layers};
 pub use segment::{SampleKind, Segmentation, Segmenter, segment};

@@ -1,11 +1,14 @@
 //! Drive logs simulated by edrill's own models, for tests and examples of the calibration: a
 //! ream pulled rod by rod (off-bottom rotation, a stroke, a wiper trip, a rod connection), its
 //! rig loads from soft-string torque & drag and the paper's cut with known `μ·β` and `SE/η`,
-//! plus Gaussian noise of a stated σ (seeded, ChaCha8).
+//! plus Gaussian noise of a stated σ (seeded, ChaCha8); [`with_drives`] adds the pump's flow and
+//! pressure under a pump law and each drive's electrical power at known efficiencies, and
+//! [`noisy`] the noise of every logged load.
 
 use super::DriveLog;
 use crate::cutting::ToolFace;
 use crate::friction::{StringFriction, StringGeometry, TorqueDragInput, rig_loads_with_tool_at};
+use crate::hydraulics::PressureModel;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -155,4 +158,90 @@ pub fn simulate(plan: &[Step], truth: &Truth, noise: (f64, f64), seed: u64) -> D
     }
     log.axial_speed = Some(v_log);
     log
+}
+
+/// The pump and the drives a log is simulated with (SI).
+#[derive(Clone, Copy)]
+pub struct DriveTruth<'a> {
+    /// The pump law, with the rods in the hole the tool's position.
+    pub pressure: PressureModel,
+    /// The flow at each sample (by index), m³/s; 0 where the pump is off.
+    pub flow: &'a dyn Fn(usize) -> f64,
+    /// Efficiency of the rotary, of the mast, and of the pump with its drive.
+    pub efficiencies: [f64; 3],
+}
+
+/// `log` (noise-free) with the flow, the pump pressure (0 with the pump off) and each drive's
+/// electrical power `max(P_out, 0)/η` (no regeneration, as the job) under `truth`.
+pub fn with_drives(log: &DriveLog, truth: &DriveTruth) -> DriveLog {
+    let v = log.axial_speed();
+    let n = log.len();
+    let flow: Vec<f64> = (0..n).map(|i| (truth.flow)(i)).collect();
+    let pressure: Vec<f64> = (0..n)
+        .map(|i| {
+            if flow[i] > 0.0 {
+                truth
+                    .pressure
+                    .pressure_unchecked(flow[i], log.tool_position[i].max(0.0), 0.0)
+                    .total
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let [rotary, mast, pump] = truth.efficiencies;
+    let draw = |p: f64, eta: f64| p.max(0.0) / eta;
+    DriveLog {
+        rotary_power: Some(
+            (0..n)
+                .map(|i| draw(log.rig_torque[i] * log.rotary_speed[i], rotary))
+                .collect(),
+        ),
+        mast_power: Some(
+            (0..n)
+                .map(|i| draw(log.rig_force[i] * v[i], mast))
+                .collect(),
+        ),
+        pump_power: Some((0..n).map(|i| draw(flow[i] * pressure[i], pump)).collect()),
+        flow: Some(flow),
+        pump_pressure: Some(pressure),
+        ..log.clone()
+    }
+}
+
+/// Measurement noise of a log's loads (σ, SI); the kinematics and the flow are exact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// Rig torque, N·m.
+    pub torque: f64,
+    /// Rig force, N.
+    pub force: f64,
+    /// Pump pressure, Pa.
+    pub pressure: f64,
+    /// Each drive's electrical power, W.
+    pub power: f64,
+}
+
+/// `log` with Gaussian noise of `noise` on every logged load, from `seed`.
+pub fn noisy(log: &DriveLog, noise: &Noise, seed: u64) -> DriveLog {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut add = |v: &mut Vec<f64>, sigma: f64| {
+        for x in v.iter_mut() {
+            *x += sigma * gauss(&mut rng);
+        }
+    };
+    let mut out = log.clone();
+    add(&mut out.rig_torque, noise.torque);
+    add(&mut out.rig_force, noise.force);
+    for (channel, sigma) in [
+        (&mut out.pump_pressure, noise.pressure),
+        (&mut out.rotary_power, noise.power),
+        (&mut out.mast_power, noise.power),
+        (&mut out.pump_power, noise.power),
+    ] {
+        if let Some(v) = channel {
+            add(v, sigma);
+        }
+    }
+    out
 }

@@ -418,3 +418,290 @@ fn the_bootstrap_agrees_with_the_covariance_intervals() {
         assert!((ratio - 1.0).abs() < 0.3, "{}: {ratio}", p.kind.name());
     }
 }
+
+// The pump law and the drive efficiencies.
+
+use crate::hydraulics::{Circuit, Fluid, PressureModel, Rheology};
+
+const LINEAR: PressureModel = PressureModel::Linear {
+    base_pressure: 20e5,
+    loss_per_metre: 0.1e5,
+};
+const ETAS: [f64; 3] = [0.95 * 0.93, 0.92 * 0.93, 0.85 * 0.9];
+
+fn bingham(plastic_viscosity: f64, yield_point: f64) -> PressureModel {
+    PressureModel::Circuit {
+        fluid: Fluid {
+            density: 1100.0,
+            rheology: Rheology::Bingham {
+                plastic_viscosity,
+                yield_point,
+            },
+        },
+        circuit: Circuit {
+            rods_inner_diameter: 0.05,
+            rods_outer_diameter: 0.073,
+            hole_diameter: 0.3,
+            nozzle_area: 2e-4,
+            discharge_coefficient: 0.95,
+            surface_loss: 2e5,
+        },
+    }
+}
+
+/// The reference ream's noise-free log with the pump at `flows` (m³/s) in turn rod by rod, off
+/// while the string stands still.
+fn pumped_log(pressure: PressureModel, flows: &[f64]) -> DriveLog {
+    let plan = ream_plan(LENGTH);
+    let log = simulate(
+        &plan,
+        &Truth {
+            mu_beta: 0.25,
+            quotient: &|_| 3.0e7 / 0.35,
+        },
+        (0.0, 0.0),
+        0,
+    );
+    let flow = |i: usize| {
+        let st = plan[i];
+        if st.omega == 0.0 && st.v == 0.0 {
+            0.0
+        } else {
+            flows[((LENGTH - st.s) / ROD).floor() as usize % flows.len()]
+        }
+    };
+    synthetic::with_drives(
+        &log,
+        &synthetic::DriveTruth {
+            pressure,
+            flow: &flow,
+            efficiencies: ETAS,
+        },
+    )
+}
+
+fn drives_of(log: &DriveLog, pressure: &PressureModel) -> DriveCalibration {
+    let seg = segment(log, &Segmenter::default());
+    calibrate_drives(log, &seg, pressure).unwrap()
+}
+
+fn value(c: &DriveCalibration, kind: ParameterKind) -> f64 {
+    c.parameter(kind)
+        .unwrap_or_else(|| panic!("{} not fitted: {:?}", kind.name(), c.warnings))
+        .value
+}
+
+const FLOWS: [f64; 3] = [1.5e-3, 2.5e-3, 3.5e-3];
+const EFFICIENCIES: [ParameterKind; 3] = [
+    ParameterKind::DriveEfficiency {
+        drive: DriveKind::Rotary,
+    },
+    ParameterKind::DriveEfficiency {
+        drive: DriveKind::Mast,
+    },
+    ParameterKind::DriveEfficiency {
+        drive: DriveKind::Pump,
+    },
+];
+
+#[test]
+fn a_noiseless_log_gives_back_its_pump_law_and_drive_efficiencies() {
+    // Both pump laws and the three efficiencies to 1e-9 (relative), every sample laminar.
+    let start = bingham(0.03, 5.0);
+    for (truth, given, expect) in [
+        (
+            LINEAR,
+            LINEAR,
+            vec![
+                (ParameterKind::BasePressure, 20e5),
+                (ParameterKind::PressurePerMetre, 0.1e5),
+            ],
+        ),
+        (
+            bingham(0.015, 10.0),
+            start,
+            vec![
+                (ParameterKind::PlasticViscosity, 0.015),
+                (ParameterKind::YieldPoint, 10.0),
+            ],
+        ),
+    ] {
+        let c = drives_of(&pumped_log(truth, &FLOWS), &given);
+        for (kind, v) in expect {
+            approx::assert_relative_eq!(value(&c, kind), v, max_relative = 1e-9);
+        }
+        for (kind, eta) in EFFICIENCIES.iter().zip(ETAS) {
+            approx::assert_relative_eq!(value(&c, *kind), eta, max_relative = 1e-9);
+        }
+        assert!(
+            c.pressure_residuals.len() > 100,
+            "{}",
+            c.pressure_residuals.len()
+        );
+        for r in &c.pressure_residuals {
+            approx::assert_relative_eq!(r.fitted_pressure, r.pressure, max_relative = 1e-9);
+        }
+        assert_eq!(
+            c.confounded,
+            vec![(
+                "pump_efficiency".to_string(),
+                "pump_drive_efficiency".to_string()
+            )]
+        );
+        // A ream: only the circuit's note that its returns are all taken to the rig.
+        assert!(
+            c.warnings.iter().all(|w| w.contains("pulled pass")),
+            "{:?}",
+            c.warnings
+        );
+    }
+}
+
+#[test]
+fn pump_law_and_efficiency_intervals_cover_the_truth_in_88_to_99_percent_of_100_seeds() {
+    // σ 2 kPa on the pressure, 50 W on each electrical power, 40 N·m and 400 N on the loads
+    // (which enter the drives' output: errors in variables, a bias of (σ_x/x)² ≈ 4e-4 of the
+    // slope, a third of its standard error). Each interval must hold the truth in 88 to 99 runs.
+    let noise = synthetic::Noise {
+        torque: 40.0,
+        force: 400.0,
+        pressure: 2e3,
+        power: 50.0,
+    };
+    for (truth, given, laws) in [
+        (
+            LINEAR,
+            bingham(0.03, 5.0),
+            [
+                (ParameterKind::BasePressure, 20e5),
+                (ParameterKind::PressurePerMetre, 0.1e5),
+            ],
+        ),
+        (
+            bingham(0.015, 10.0),
+            bingham(0.03, 5.0),
+            [
+                (ParameterKind::PlasticViscosity, 0.015),
+                (ParameterKind::YieldPoint, 10.0),
+            ],
+        ),
+    ] {
+        let given = if matches!(truth, PressureModel::Linear { .. }) {
+            LINEAR
+        } else {
+            given
+        };
+        let clean = pumped_log(truth, &FLOWS);
+        let truths: Vec<(ParameterKind, f64)> = laws
+            .into_iter()
+            .chain(EFFICIENCIES.into_iter().zip(ETAS))
+            .collect();
+        let mut hits = vec![0usize; truths.len()];
+        let seeds = std::env::var("SEEDS").map_or(100, |v| v.parse().unwrap());
+        for seed in 0..seeds {
+            let c = drives_of(&synthetic::noisy(&clean, &noise, seed), &given);
+            for (h, (kind, v)) in hits.iter_mut().zip(&truths) {
+                let p = c
+                    .parameter(*kind)
+                    .unwrap_or_else(|| panic!("{kind:?}: {:?}", c.warnings));
+                assert!(p.low < p.value && p.value < p.high);
+                if p.covers(*v) {
+                    *h += 1;
+                }
+            }
+        }
+        eprintln!("{truth:?}: coverage over {seeds} seeds {hits:?}");
+        for (h, (kind, _)) in hits.iter().zip(&truths) {
+            assert!((88..=99).contains(h), "{}: {h} of {seeds}", kind.name());
+        }
+    }
+}
+
+#[test]
+fn at_one_flow_plastic_viscosity_and_yield_point_are_confounded() {
+    // One flow: the columns of μ_p and τ_y are parallel; τ_y is fitted with μ_p held (here at
+    // the truth, so τ_y comes back to 1e-9).
+    let c = drives_of(
+        &pumped_log(bingham(0.015, 10.0), &[2.5e-3]),
+        &bingham(0.015, 3.0),
+    );
+    assert!(
+        c.confounded
+            .contains(&("plastic_viscosity".to_string(), "yield_point".to_string()))
+    );
+    assert!(c.parameter(ParameterKind::PlasticViscosity).is_none());
+    approx::assert_relative_eq!(
+        value(&c, ParameterKind::YieldPoint),
+        10.0,
+        max_relative = 1e-9
+    );
+    assert!(
+        c.warnings.iter().any(|w| w.contains("one flow")),
+        "{:?}",
+        c.warnings
+    );
+}
+
+#[test]
+fn turbulent_steady_states_are_left_out_of_the_mud_fit() {
+    // 8 L/s is turbulent in the 50 mm rods (Re ≈ 6000): those samples are dropped with a
+    // warning and μ_p, τ_y fitted to the laminar ones exactly.
+    let truth = bingham(0.015, 10.0);
+    let log = pumped_log(truth, &[2.0e-3, 3.0e-3, 8.0e-3]);
+    let c = drives_of(&log, &bingham(0.03, 5.0));
+    approx::assert_relative_eq!(
+        value(&c, ParameterKind::PlasticViscosity),
+        0.015,
+        max_relative = 1e-9
+    );
+    approx::assert_relative_eq!(
+        value(&c, ParameterKind::YieldPoint),
+        10.0,
+        max_relative = 1e-9
+    );
+    assert!(
+        c.warnings.iter().any(|w| w.contains("turbulent")),
+        "{:?}",
+        c.warnings
+    );
+    assert!(c.pressure_residuals.iter().all(|r| r.flow < 5e-3));
+    assert!(c.pressure_residuals.len() > 50);
+}
+
+#[test]
+fn channels_not_logged_or_a_power_law_mud_leave_their_parameters_out_with_a_warning() {
+    let mut log = pumped_log(LINEAR, &FLOWS);
+    log.pump_pressure = None;
+    log.mast_power = None;
+    let c = drives_of(&log, &LINEAR);
+    let names: Vec<String> = c.parameters.iter().map(|p| p.kind.name()).collect();
+    assert_eq!(names, ["rotary_efficiency"]);
+    assert!(
+        c.warnings
+            .iter()
+            .any(|w| w.contains("pump law is not fitted")),
+        "{:?}",
+        c.warnings
+    );
+    let power_law = PressureModel::Circuit {
+        fluid: Fluid {
+            density: 1100.0,
+            rheology: Rheology::PowerLaw {
+                consistency: 0.5,
+                flow_index: 0.6,
+            },
+        },
+        circuit: match bingham(0.015, 10.0) {
+            PressureModel::Circuit { circuit, .. } => circuit,
+            _ => unreachable!(),
+        },
+    };
+    let c = drives_of(&pumped_log(power_law, &FLOWS), &power_law);
+    assert!(c.pressure_model.is_none());
+    assert!(
+        c.warnings.iter().any(|w| w.contains("power-law")),
+        "{:?}",
+        c.warnings
+    );
+    assert_eq!(c.parameters.len(), 3);
+}

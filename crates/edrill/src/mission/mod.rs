@@ -382,6 +382,18 @@ impl Consumers {
         self.rotary + self.mast + self.pump + self.traction + self.auxiliaries + self.drive_losses
     }
 
+    /// Electrical input of the rotary, mast and pump drives for these outputs, W: each output
+    /// over its drive's efficiency (`η_gb·η_m`, and the pump's output over `η_pump` already), as
+    /// the job draws it; with the traction, the auxiliaries and the traction drive's loss they
+    /// make up [`Consumers::total`].
+    pub fn drive_inputs(&self, rig: &Rig) -> DriveInputs {
+        DriveInputs {
+            rotary: self.rotary / drive_efficiency(&rig.rotary),
+            mast: self.mast / drive_efficiency(&rig.mast),
+            pump: self.pump / drive_efficiency(&rig.pump_drive),
+        }
+    }
+
     fn add_scaled(&mut self, other: &Consumers, k: f64) {
         self.rotary += k * other.rotary;
         self.mast += k * other.mast;
@@ -390,6 +402,17 @@ impl Consumers {
         self.auxiliaries += k * other.auxiliaries;
         self.drive_losses += k * other.drive_losses;
     }
+}
+
+/// The electrical input of the drives a rig's inverters log, W.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DriveInputs {
+    /// The rotary drive's.
+    pub rotary: f64,
+    /// The mast drive's.
+    pub mast: f64,
+    /// The pump drive's.
+    pub pump: f64,
 }
 
 /// One step of the power profile; the power holds over `[t, t + dt)`.

@@ -201,6 +201,31 @@ fn energy_bookkeeping_adds_up() {
     }
     // The pilot adds as many rods as the reaming removes.
     assert_eq!(r.phases[1].rods_handled, r.phases[3].rods_handled);
+    // Away from tracking, the drives' electrical inputs and the auxiliaries are the whole draw
+    // (1e-12), and each input is its output over the drive's efficiency.
+    let eta = |d: &crate::rig::Drive| d.gearbox.efficiency * d.motor_efficiency;
+    for s in r
+        .samples
+        .iter()
+        .filter(|s| s.activity != Activity::Tracking)
+    {
+        let d = s.power.drive_inputs(&j.rig);
+        assert_relative_eq!(
+            d.rotary + d.mast + d.pump + s.power.auxiliaries,
+            s.power.total(),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            d.rotary * eta(&j.rig.rotary),
+            s.power.rotary,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            d.pump * eta(&j.rig.pump_drive),
+            s.power.pump,
+            max_relative = 1e-12
+        );
+    }
 }
 
 struct Tank {
