@@ -245,18 +245,8 @@ fn se_and_eta_together_are_reported_as_confounded() {
         "20",
         "--json",
     ]);
-    // The bootstrap's interval beside the covariance's, around the estimate, for μ·β and the
-    // cut (the pump law and the efficiencies are linear fits: covariance intervals only).
+    // The bootstrap's interval beside the covariance's, around the estimate, for every parameter.
     for p in v["parameters"].as_array().unwrap() {
-        let linear = p["name"].as_str().is_some_and(|n| {
-            n.ends_with("pressure")
-                || n.ends_with("efficiency") && n != "tool_efficiency"
-                || n == "pressure_per_metre"
-        });
-        if linear {
-            assert!(p.get("bootstrap_low_95").is_none(), "{p}");
-            continue;
-        }
         let (lo, hi) = (
             p["bootstrap_low_95"].as_f64().unwrap(),
             p["bootstrap_high_95"].as_f64().unwrap(),

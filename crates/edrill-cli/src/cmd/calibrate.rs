@@ -362,7 +362,7 @@ fn write_scenario(
     for note in left_out {
         eprintln!("warning: {note}");
     }
-    if !d.efficiency_samples.is_empty() {
+    if d.parameters.iter().any(|p| matches!(p.kind, ParameterKind::DriveEfficiency { .. })) {
         eprintln!(
             "warning: the drives' efficiencies are reported, not written: the scenario's drives are presets or inline tables"
         );
@@ -432,10 +432,23 @@ pub fn run(args: &Args) -> Result<()> {
     let drives = calibrate_drives(&log, &c.segmentation, &s.rig.pressure)
         .map_err(|e| anyhow!("{}: the pump law and the drives: {e}", args.log.display()))?;
     let boot = match args.bootstrap {
-        Some(n) => Some(
-            edrill::calibrate::bootstrap(&log, &input, &options, &c, n, args.seed)
-                .map_err(|e| anyhow!("{}: bootstrap: {e}", args.log.display()))?,
-        ),
+        Some(n) => {
+            let fail = |e| anyhow!("{}: bootstrap: {e}", args.log.display());
+            let mut b = edrill::calibrate::bootstrap(&log, &input, &options, &c, n, args.seed)
+                .map_err(fail)?;
+            b.extend(
+                edrill::calibrate::bootstrap_drives(
+                    &log,
+                    &c.segmentation,
+                    &s.rig.pressure,
+                    &drives,
+                    n,
+                    args.seed,
+                )
+                .map_err(fail)?,
+            );
+            Some(b)
+        }
         None => None,
     };
     let shown = args.log.display().to_string();

@@ -22,14 +22,18 @@
 //! their product is fitted, and they are reported confounded.
 //!
 //! Intervals: `θ ± t₀.₉₇₅,ₙ₋ₚ·√(s²(XᵀX)⁻¹)ᵢᵢ`, the noise of each channel taken constant and
-//! estimated from the residuals. Left out: the power-law rheology's K and n (not linear in the
+//! estimated from the residuals; [`bootstrap_drives`] gives percentile intervals from a residual
+//! bootstrap besides. Left out: the power-law rheology's K and n (not linear in the
 //! losses), the split returns of a ream under the circuit model (the fit takes every return to
 //! the rig, as a pilot's), the surface loss and the nozzles (held as given), noise in the logged
 //! flow and mechanical power (errors in variables: a bias of order `(σ_x/x)²`), regeneration
 //! (braking samples are below the threshold).
 
 use super::DriveLog;
-use super::fit::{CalibrationError, DriveKind, Parameter, ParameterKind, Spread, spread};
+use super::fit::{
+    BootstrapInterval, CalibrationError, DriveKind, Parameter, ParameterKind, Spread,
+    percentile_interval, spread,
+};
 use super::segment::Segmentation;
 use crate::hydraulics::{
     Circuit, Conduit, Fluid, PressureModel, Regime, Rheology, laminar_wall_stress, nozzle_loss,
@@ -57,6 +61,21 @@ pub struct PressureResidual {
     pub fitted_pressure: f64,
 }
 
+/// A drive's electrical power at a delivering sample: logged and fitted.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PowerResidual {
+    /// Which drive.
+    pub drive: DriveKind,
+    /// Index of the sample in the log.
+    pub sample: usize,
+    /// The drive's output from the log (`T·ω`, `F·v` or `Q·Δp`), W.
+    pub output: f64,
+    /// Logged electrical power, W.
+    pub electrical: f64,
+    /// Fitted electrical power `output/η`, W.
+    pub fitted_electrical: f64,
+}
+
 /// What was fitted of the pump law and the drives.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct DriveCalibration {
@@ -68,8 +87,8 @@ pub struct DriveCalibration {
     pub pressure_residuals: Vec<PressureResidual>,
     /// Noise of the pump pressure estimated from the residuals, Pa.
     pub pressure_noise: Option<f64>,
-    /// How many samples each efficiency was fitted on.
-    pub efficiency_samples: Vec<(DriveKind, usize)>,
+    /// Each delivering sample each efficiency was fitted on.
+    pub power_residuals: Vec<PowerResidual>,
     /// Pairs of quantities that the log cannot tell apart, by name.
     pub confounded: Vec<(String, String)>,
     /// Things to know about this fit.
@@ -324,8 +343,8 @@ fn fit_pump(
     Ok(())
 }
 
-/// A drive's efficiency from its output and electrical input, or `None` with fewer than three
-/// delivering samples.
+/// A drive's efficiency from its output and electrical input, into `out` (left out, with a
+/// warning, with fewer than three delivering samples).
 fn fit_efficiency(
     kind: DriveKind,
     output: &[f64],
@@ -337,11 +356,12 @@ fn fit_efficiency(
         .copied()
         .filter(|p| p.is_finite())
         .fold(0.0, f64::max);
-    let rows: Vec<(f64, f64)> = output
+    let rows: Vec<(f64, f64, usize)> = output
         .iter()
         .zip(electrical)
-        .map(|(&o, &e)| (o, e))
-        .filter(|&(o, e)| o > MIN_POWER_SHARE * peak && o.is_finite() && e.is_finite())
+        .enumerate()
+        .map(|(i, (&o, &e))| (o, e, i))
+        .filter(|&(o, e, _)| o > MIN_POWER_SHARE * peak && o.is_finite() && e.is_finite())
         .collect();
     let name = ParameterKind::DriveEfficiency { drive: kind }.name();
     if rows.len() < 3 {
@@ -375,7 +395,14 @@ fn fit_efficiency(
         low: 1.0 / k_high,
         high: 1.0 / k_low,
     });
-    out.efficiency_samples.push((kind, rows.len()));
+    out.power_residuals
+        .extend(rows.iter().map(|&(o, e, i)| PowerResidual {
+            drive: kind,
+            sample: i,
+            output: o,
+            electrical: e,
+            fitted_electrical: o * k,
+        }));
     if kind == DriveKind::Pump {
         out.confounded
             .push(("pump_efficiency".into(), "pump_drive_efficiency".into()));
@@ -439,4 +466,74 @@ pub fn calibrate_drives(
         }
     }
     Ok(out)
+}
+
+/// Percentile intervals of `fitted`'s parameters from a residual bootstrap (as
+/// [`super::bootstrap`]): `resamples` logs whose pump pressure and electrical powers at the fitted
+/// samples are the fitted values plus residuals drawn with replacement from the same channel
+/// (the pressure's, or the same drive's), each refitted over the same `segmentation`; seeded by
+/// `seed` (ChaCha8).
+pub fn bootstrap_drives(
+    log: &DriveLog,
+    segmentation: &Segmentation,
+    pressure: &PressureModel,
+    fitted: &DriveCalibration,
+    resamples: usize,
+    seed: u64,
+) -> Result<Vec<BootstrapInterval>, CalibrationError> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let pressure_pool: Vec<f64> = fitted
+        .pressure_residuals
+        .iter()
+        .map(|r| r.pressure - r.fitted_pressure)
+        .collect();
+    let drives = [DriveKind::Rotary, DriveKind::Mast, DriveKind::Pump];
+    let power_pools: Vec<Vec<f64>> = drives
+        .iter()
+        .map(|d| {
+            fitted
+                .power_residuals
+                .iter()
+                .filter(|r| r.drive == *d)
+                .map(|r| r.electrical - r.fitted_electrical)
+                .collect()
+        })
+        .collect();
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); fitted.parameters.len()];
+    for _ in 0..resamples {
+        let mut l = log.clone();
+        if let Some(p) = l.pump_pressure.as_mut() {
+            for r in &fitted.pressure_residuals {
+                p[r.sample] =
+                    r.fitted_pressure + pressure_pool[rng.random_range(0..pressure_pool.len())];
+            }
+        }
+        for r in &fitted.power_residuals {
+            let d = drives.iter().position(|d| *d == r.drive).unwrap_or(0);
+            let channel = match r.drive {
+                DriveKind::Rotary => l.rotary_power.as_mut(),
+                DriveKind::Mast => l.mast_power.as_mut(),
+                DriveKind::Pump => l.pump_power.as_mut(),
+            };
+            if let Some(e) = channel {
+                let pool = &power_pools[d];
+                e[r.sample] = r.fitted_electrical + pool[rng.random_range(0..pool.len())];
+            }
+        }
+        let Ok(c) = calibrate_drives(&l, segmentation, pressure) else {
+            continue;
+        };
+        for (v, p) in values.iter_mut().zip(&fitted.parameters) {
+            if let Some(q) = c.parameter(p.kind) {
+                v.push(q.value);
+            }
+        }
+    }
+    fitted
+        .parameters
+        .iter()
+        .zip(values)
+        .map(|(p, v)| percentile_interval(p.kind, v))
+        .collect()
 }

@@ -998,19 +998,26 @@ pub fn bootstrap(
         .parameters
         .iter()
         .zip(values)
-        .map(|(p, mut v)| {
-            if v.len() < 2 {
-                return Err(CalibrationError::NotConverged(
-                    "fewer than two bootstrap refits converged".into(),
-                ));
-            }
-            v.sort_by(f64::total_cmp);
-            Ok(BootstrapInterval {
-                kind: p.kind,
-                low: quantile(&v, 0.025),
-                high: quantile(&v, 0.975),
-                refits: v.len(),
-            })
-        })
+        .map(|(p, v)| percentile_interval(p.kind, v))
         .collect()
+}
+
+/// The 2.5 % and 97.5 % quantiles of a parameter's bootstrap refits.
+pub(crate) fn percentile_interval(
+    kind: ParameterKind,
+    mut refits: Vec<f64>,
+) -> Result<BootstrapInterval, CalibrationError> {
+    if refits.len() < 2 {
+        return Err(CalibrationError::NotConverged(format!(
+            "fewer than two bootstrap refits of {} converged",
+            kind.name()
+        )));
+    }
+    refits.sort_by(f64::total_cmp);
+    Ok(BootstrapInterval {
+        kind,
+        low: quantile(&refits, 0.025),
+        high: quantile(&refits, 0.975),
+        refits: refits.len(),
+    })
 }

@@ -58,7 +58,9 @@ pub mod synthetic;
 #[cfg(test)]
 mod tests;
 
-pub use drives::{DriveCalibration, PressureResidual, calibrate_drives};
+pub use drives::{
+    DriveCalibration, PowerResidual, PressureResidual, bootstrap_drives, calibrate_drives,
+};
 pub use fit::{
     BootstrapInterval, Calibration, CalibrationError, CalibrationInput, CutUnknowns, DriveKind,
     FitOptions, Parameter, ParameterKind, Residual, bootstrap, calibrate,

@@ -705,3 +705,30 @@ fn channels_not_logged_or_a_power_law_mud_leave_their_parameters_out_with_a_warn
     );
     assert_eq!(c.parameters.len(), 3);
 }
+
+#[test]
+fn the_drives_bootstrap_agrees_with_their_covariance_intervals() {
+    // 200 resamples of one noisy log, both pump laws: each percentile interval holds its estimate
+    // and is within 30 % of the covariance interval's width (as the cut's bootstrap test).
+    let noise = synthetic::Noise {
+        torque: 40.0,
+        force: 400.0,
+        pressure: 2e3,
+        power: 50.0,
+    };
+    for (truth, given) in [(LINEAR, LINEAR), (bingham(0.015, 10.0), bingham(0.03, 5.0))] {
+        let log = synthetic::noisy(&pumped_log(truth, &FLOWS), &noise, 42);
+        let seg = segment(&log, &Segmenter::default());
+        let c = calibrate_drives(&log, &seg, &given).unwrap();
+        assert_eq!(c.parameters.len(), 5);
+        let b = bootstrap_drives(&log, &seg, &given, &c, 200, 7).unwrap();
+        for (p, bi) in c.parameters.iter().zip(&b) {
+            assert_eq!(p.kind, bi.kind);
+            assert_eq!(bi.refits, 200);
+            assert!(bi.low <= p.value && p.value <= bi.high, "{p:?} {bi:?}");
+            let ratio = (bi.high - bi.low) / (p.high - p.low);
+            eprintln!("{}: bootstrap width / covariance width = {ratio:.3}", p.kind.name());
+            assert!((ratio - 1.0).abs() < 0.3, "{}: {ratio}", p.kind.name());
+        }
+    }
+}
