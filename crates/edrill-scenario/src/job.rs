@@ -62,6 +62,8 @@ pub struct JobSpec {
     pub control_step: f64,
     /// Long steps where nothing switches (default), or the controller step throughout.
     pub stepping: edrill::mission::Stepping,
+    /// Inputs taken at a default worth knowing of.
+    pub warnings: Vec<String>,
 }
 
 /// A site move; with `[tracks]` the undercarriage model gives its speed and power.
@@ -132,6 +134,7 @@ fn pass(
     kind: PhaseKind,
     hole: Option<f64>,
     ctx: &JobContext<'_>,
+    warnings: &mut Vec<String>,
 ) -> R<(Pass, f64)> {
     let soil_se = ctx.specific_energy;
     let r = p.get_ref();
@@ -258,6 +261,12 @@ fn pass(
         None => 1.0,
     };
     let tool_efficiency = src.fraction(&r.efficiency, &f("efficiency"), 0.35)?;
+    if cuts && ctx.law == edrill::cutting::CuttingLaw::Paper && r.thrust.is_none() {
+        warnings.push(format!(
+            "{name}.thrust is not given: the paper's cutting law takes 0 N on the tool face (the \
+             whole cut on the rotary); give the set thrust, e.g. thrust = \"20 kN\""
+        ));
+    }
     if cuts && let edrill::cutting::CuttingLaw::BitRock(contact) = ctx.law {
         if let Some(q) = &r.thrust {
             return Err(src.error(
@@ -451,8 +460,10 @@ pub(crate) fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> 
         1800.0,
     )?;
     let mut hole = None;
+    let mut warnings = Vec::new();
+    let w = &mut warnings;
     if let Some(p) = &j.pilot {
-        let (pass, h) = pass(src, p, "job.pilot", PhaseKind::PilotBore, None, ctx)?;
+        let (pass, h) = pass(src, p, "job.pilot", PhaseKind::PilotBore, None, ctx, w)?;
         phases.push(Phase::Drilling(pass));
         hole = Some(h);
     }
@@ -464,13 +475,14 @@ pub(crate) fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> 
             PhaseKind::Reaming,
             hole,
             ctx,
+            w,
         )?;
         phases.push(Phase::ToolChange(tool_change));
         phases.push(Phase::Drilling(pass));
         hole = Some(h);
     }
     if let Some(p) = &j.pullback {
-        let (pass, _) = pass(src, p, "job.pullback", PhaseKind::Pullback, hole, ctx)?;
+        let (pass, _) = pass(src, p, "job.pullback", PhaseKind::Pullback, hole, ctx, w)?;
         phases.push(Phase::ToolChange(tool_change));
         phases.push(Phase::Drilling(pass));
     }
@@ -591,5 +603,6 @@ pub(crate) fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> 
             1.0,
         )?,
         stepping,
+        warnings,
     })
 }

@@ -85,6 +85,7 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
     let ctx = crate::crossing::Ctx::new(fluid_density, &rig.pressure);
     let crossing = crate::crossing::resolve(src, &raw, &bore, rods, &ctx, job.as_ref())?;
     let mut warnings = crossing.warnings.clone();
+    warnings.extend(job.iter().flat_map(|j| j.warnings.iter().cloned()));
     for bend in bore.path.tight_bends(rods.min_bend_radius) {
         warnings.push(format!(
             "the bend from {:.1} m to {:.1} m has a radius of {:.1} m, tighter than the rods' \

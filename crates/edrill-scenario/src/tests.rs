@@ -52,6 +52,52 @@ fn reference_job_converts_to_si() {
 }
 
 #[test]
+fn a_paper_law_pass_without_its_thrust_is_warned_of() {
+    // Under the paper's law a cutting pass's thrust defaults to 0 N: said, by pass, not silent.
+    let paper: String = REFERENCE
+        .replace("law = \"bit_rock\"", "law = \"paper\"")
+        .lines()
+        .filter(|l| {
+            ![
+                "cutting_thrust_ratio",
+                "bit_friction",
+                "contact_factor",
+                "max_depth_of_cut",
+            ]
+            .iter()
+            .any(|k| l.starts_with(k))
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let s = parse_str("paper", &paper, None).unwrap();
+    let thrust: Vec<&String> = s
+        .warnings
+        .iter()
+        .filter(|w| w.contains(".thrust"))
+        .collect();
+    assert_eq!(thrust.len(), 2, "{:?}", s.warnings);
+    assert!(
+        thrust[0].starts_with("job.pilot.thrust is not given"),
+        "{}",
+        thrust[0]
+    );
+    assert!(
+        thrust[1].starts_with("job.reaming[0].thrust is not given"),
+        "{}",
+        thrust[1]
+    );
+    let given = paper.replace(
+        "rotary_speed = \"100 rpm\",",
+        "rotary_speed = \"100 rpm\", thrust = \"15 kN\",",
+    );
+    let s = parse_str("paper", &given, None).unwrap();
+    assert_eq!(
+        s.warnings.iter().filter(|w| w.contains(".thrust")).count(),
+        1
+    );
+}
+
+#[test]
 fn wrong_dimension_names_line_field_and_expectation() {
     let text = with("outer_diameter = \"73 mm\"", "outer_diameter = \"73 kg\"");
     let e = refuse(&text);

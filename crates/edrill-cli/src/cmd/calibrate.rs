@@ -362,7 +362,10 @@ fn write_scenario(
     for note in left_out {
         eprintln!("warning: {note}");
     }
-    if d.parameters.iter().any(|p| matches!(p.kind, ParameterKind::DriveEfficiency { .. })) {
+    if d.parameters
+        .iter()
+        .any(|p| matches!(p.kind, ParameterKind::DriveEfficiency { .. }))
+    {
         eprintln!(
             "warning: the drives' efficiencies are reported, not written: the scenario's drives are presets or inline tables"
         );

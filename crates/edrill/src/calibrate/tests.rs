@@ -727,7 +727,10 @@ fn the_drives_bootstrap_agrees_with_their_covariance_intervals() {
             assert_eq!(bi.refits, 200);
             assert!(bi.low <= p.value && p.value <= bi.high, "{p:?} {bi:?}");
             let ratio = (bi.high - bi.low) / (p.high - p.low);
-            eprintln!("{}: bootstrap width / covariance width = {ratio:.3}", p.kind.name());
+            eprintln!(
+                "{}: bootstrap width / covariance width = {ratio:.3}",
+                p.kind.name()
+            );
             assert!((ratio - 1.0).abs() < 0.3, "{}: {ratio}", p.kind.name());
         }
     }
