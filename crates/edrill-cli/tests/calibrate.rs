@@ -423,6 +423,43 @@ fn processes_saving_at_once_into_one_library_lose_nothing() {
         s.soil.as_ref().unwrap().specific_energy,
         p[1]["value"].as_f64().unwrap()
     );
+    // It takes the kept pump law and drive efficiencies when asked: the same values, the
+    // efficiencies as motor efficiencies over the scenario's gearboxes (and pump), 1e-12.
+    let named = |name: &str| {
+        p.iter()
+            .find(|r| r["name"] == name)
+            .unwrap_or_else(|| panic!("{name}"))["value"]
+            .as_f64()
+            .unwrap()
+    };
+    let rig_text = text.clone() + "take = [\"pump\", \"drives\"]\n";
+    std::fs::write(&calibrated, &rig_text).unwrap();
+    let s = edrill_scenario::load(&calibrated).unwrap();
+    let original = edrill_scenario::load(&scenario).unwrap();
+    assert_eq!(
+        s.string.friction_factor(),
+        original.string.friction_factor()
+    );
+    match s.rig.pressure {
+        edrill::hydraulics::PressureModel::Linear {
+            base_pressure,
+            loss_per_metre,
+        } => {
+            assert!((base_pressure / named("base_pressure") - 1.0).abs() < 1e-12);
+            assert!((loss_per_metre / named("pressure_per_metre") - 1.0).abs() < 1e-12);
+        }
+        other => panic!("{other:?}"),
+    }
+    let rig = &s.rig.rig;
+    let eta = |d: &edrill::rig::Drive| d.gearbox.efficiency * d.motor_efficiency;
+    assert!((eta(&rig.rotary) / named("rotary_efficiency") - 1.0).abs() < 1e-12);
+    assert!((eta(&rig.mast) / named("mast_efficiency") - 1.0).abs() < 1e-12);
+    let pump_set = rig.pump.efficiency * eta(&rig.pump_drive);
+    assert!((pump_set / named("pump_set_efficiency") - 1.0).abs() < 1e-12);
+    std::fs::write(&calibrated, rig_text.replace("\"drives\"", "\"wheels\"")).unwrap();
+    let e = edrill_scenario::load(&calibrated).unwrap_err();
+    assert_eq!(e.field, "calibration.take", "{e}");
+    assert!(e.message.contains("unknown \"wheels\""), "{e}");
     std::fs::write(&calibrated, text.replace("ream-3", "ream-9")).unwrap();
     let e = edrill_scenario::load(&calibrated).unwrap_err();
     assert_eq!(e.field, "calibration.name", "{e}");

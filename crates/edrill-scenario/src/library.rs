@@ -14,7 +14,11 @@
 //! "soil"]` takes the wall friction (`μ = μ·β/β` with the scenario's β) and the soil's SE (the
 //! mean of the kept layers' `specific_energy`, or of their `SE/η` times the `[tool]`'s constant
 //! η, 0.35 by default) from a kept calibration, in place of `[friction] mu` and `[soil]
-//! specific_energy`; a missing file, name or parameter is refused at the `[calibration]` key.
+//! specific_energy`; `take` may also name `"pump"` (the kept pump law, in the scenario's form:
+//! `base_pressure` and `pressure_per_metre`, or a Bingham mud's `plastic_viscosity` and
+//! `yield_point`) and `"drives"` (each kept drive efficiency as the drive's motor efficiency
+//! `η/η_gb`, the pump set's as `η/(η_pump·η_gb)`); a missing file, name or parameter is refused
+//! at the `[calibration]` key.
 //!
 //! **Writes** are one transaction each (`BEGIN IMMEDIATE`: the write lock is taken at its start,
 //! so two writers queue instead of failing half way); a crash leaves the library as it was
@@ -81,9 +85,11 @@ pub enum LibraryError {
 /// One stored parameter (SI value).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StoredParameter {
-    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`.
+    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`, `base_pressure`,
+    /// `pressure_per_metre`, `plastic_viscosity`, `yield_point`, `rotary_efficiency`,
+    /// `mast_efficiency`, `pump_set_efficiency` (`edrill::calibrate::ParameterKind::name`).
     pub name: String,
-    /// SI unit: `1` or `Pa`.
+    /// SI unit: `1`, `Pa`, `Pa/m` or `Pa s`.
     pub unit: String,
     /// The estimate.
     pub value: f64,
@@ -384,15 +390,22 @@ impl Library {
     }
 }
 
-/// The scenario's string and soil with what `[calibration]` takes from its library.
-pub(crate) fn apply(
+/// What `[calibration]` takes.
+const TAKES: [&str; 4] = ["friction", "soil", "pump", "drives"];
+
+/// A kept calibration as a scenario's `[calibration]` takes it.
+pub(crate) struct Taken<'a> {
+    raw: &'a toml::Spanned<crate::raw::RawCalibration>,
+    record: Record,
+    take: Vec<String>,
+}
+
+/// The calibration `[calibration]` names, read from its library.
+pub(crate) fn load<'a>(
     src: &crate::error::Source,
-    raw: &toml::Spanned<crate::raw::RawCalibration>,
-    scenario: &crate::raw::RawScenario,
+    raw: &'a toml::Spanned<crate::raw::RawCalibration>,
     base_dir: Option<&Path>,
-    string: edrill::string::DrillString,
-    soil: Option<edrill::soils::Soil>,
-) -> Result<(edrill::string::DrillString, Option<edrill::soils::Soil>), crate::ScenarioError> {
+) -> Result<Taken<'a>, crate::ScenarioError> {
     let c = raw.get_ref();
     let file = base_dir.unwrap_or(Path::new(".")).join(c.library.get_ref());
     let at = |span: std::ops::Range<usize>, field: &str, m: String| src.error(span, field, m);
@@ -423,65 +436,179 @@ pub(crate) fn apply(
         None => vec!["friction".into(), "soil".into()],
         Some(t) => {
             for w in t.get_ref() {
-                if w != "friction" && w != "soil" {
+                if !TAKES.contains(&w.as_str()) {
                     return Err(at(
                         t.span(),
                         "calibration.take",
-                        format!("unknown {w:?}: expected \"friction\" or \"soil\""),
+                        format!(
+                            "unknown {w:?}: expected \"friction\", \"soil\", \"pump\" or \"drives\""
+                        ),
                     ));
                 }
             }
             t.get_ref().clone()
         }
     };
-    let mean = |prefix: &str| -> Option<f64> {
-        let v: Vec<f64> = record
+    Ok(Taken { raw, record, take })
+}
+
+impl Taken<'_> {
+    fn takes(&self, what: &str) -> bool {
+        self.take.iter().any(|t| t == what)
+    }
+
+    fn value(&self, name: &str) -> Option<f64> {
+        self.record
             .parameters
             .iter()
-            .filter(|p| p.name.starts_with(prefix))
+            .find(|p| p.name == name)
             .map(|p| p.value)
-            .collect();
-        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
-    };
-    let missing = |what: &str| {
-        at(
-            c.name.span(),
-            "calibration.name",
-            format!("calibration {:?} has no {what}", record.name),
+    }
+
+    fn error(&self, src: &crate::error::Source, message: String) -> crate::ScenarioError {
+        src.error(self.raw.get_ref().name.span(), "calibration.name", message)
+    }
+
+    fn missing(&self, src: &crate::error::Source, what: &str) -> crate::ScenarioError {
+        self.error(
+            src,
+            format!("calibration {:?} has no {what}", self.record.name),
         )
-    };
-    let mut string = string;
-    let mut soil = soil;
-    if take.iter().any(|t| t == "friction") {
-        let mb = record
-            .parameters
-            .iter()
-            .find(|p| p.name == "mu_beta")
-            .map(|p| p.value)
-            .ok_or_else(|| missing("wall friction (mu_beta)"))?;
-        let beta = string.lubrication_factor();
-        string = string
-            .with_friction(mb / beta, beta)
-            .map_err(|e| at(c.name.span(), "calibration.name", e.to_string()))?;
     }
-    if take.iter().any(|t| t == "soil") {
-        let eta = scenario
-            .tool
-            .as_ref()
-            .and_then(|t| t.get_ref().efficiency.as_ref())
-            .map_or(edrill::cutting::DEFAULT_TOOL_EFFICIENCY, |e| *e.get_ref());
-        let se = mean("specific_energy[")
-            .or_else(|| mean("se_over_eta[").map(|q| q * eta))
-            .ok_or_else(|| missing("specific energy"))?;
-        let name = soil
-            .as_ref()
-            .map_or("calibrated".to_string(), |s| s.name.clone());
-        soil = Some(
-            edrill::soils::Soil::new(&name, se, &format!("calibration {:?}", record.name))
-                .map_err(|e| at(c.name.span(), "calibration.name", e.to_string()))?,
-        );
+
+    /// The scenario's string and soil with the kept friction and soil, where taken.
+    pub(crate) fn string_and_soil(
+        &self,
+        src: &crate::error::Source,
+        scenario: &crate::raw::RawScenario,
+        string: edrill::string::DrillString,
+        soil: Option<edrill::soils::Soil>,
+    ) -> Result<(edrill::string::DrillString, Option<edrill::soils::Soil>), crate::ScenarioError>
+    {
+        let mean = |prefix: &str| -> Option<f64> {
+            let v: Vec<f64> = self
+                .record
+                .parameters
+                .iter()
+                .filter(|p| p.name.starts_with(prefix))
+                .map(|p| p.value)
+                .collect();
+            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+        };
+        let mut string = string;
+        let mut soil = soil;
+        if self.takes("friction") {
+            let mb = self
+                .value("mu_beta")
+                .ok_or_else(|| self.missing(src, "wall friction (mu_beta)"))?;
+            let beta = string.lubrication_factor();
+            string = string
+                .with_friction(mb / beta, beta)
+                .map_err(|e| self.error(src, e.to_string()))?;
+        }
+        if self.takes("soil") {
+            let eta = scenario
+                .tool
+                .as_ref()
+                .and_then(|t| t.get_ref().efficiency.as_ref())
+                .map_or(edrill::cutting::DEFAULT_TOOL_EFFICIENCY, |e| *e.get_ref());
+            let se = mean("specific_energy[")
+                .or_else(|| mean("se_over_eta[").map(|q| q * eta))
+                .ok_or_else(|| self.missing(src, "specific energy"))?;
+            let name = soil
+                .as_ref()
+                .map_or("calibrated".to_string(), |s| s.name.clone());
+            soil = Some(
+                edrill::soils::Soil::new(&name, se, &format!("calibration {:?}", self.record.name))
+                    .map_err(|e| self.error(src, e.to_string()))?,
+            );
+        }
+        Ok((string, soil))
     }
-    Ok((string, soil))
+
+    /// The scenario's rig with the kept pump law and drive efficiencies, where taken: the paper's
+    /// law's base and loss per metre, or a Bingham mud's μ_p and τ_y, in the scenario's form; each
+    /// drive's motor efficiency `η/η_gb` (the pump's `η/(η_pump·η_gb)`), which must stay in (0, 1].
+    pub(crate) fn rig(
+        &self,
+        src: &crate::error::Source,
+        spec: crate::power::RigSpec,
+    ) -> Result<crate::power::RigSpec, crate::ScenarioError> {
+        use edrill::hydraulics::{PressureModel, Rheology};
+        let mut spec = spec;
+        if self.takes("pump") {
+            spec.pressure = match spec.pressure {
+                PressureModel::Linear { .. } => PressureModel::Linear {
+                    base_pressure: self
+                        .value("base_pressure")
+                        .ok_or_else(|| self.missing(src, "pump law (base_pressure)"))?,
+                    loss_per_metre: self
+                        .value("pressure_per_metre")
+                        .ok_or_else(|| self.missing(src, "pump law (pressure_per_metre)"))?,
+                },
+                PressureModel::Circuit { fluid, circuit } => {
+                    let Rheology::Bingham {
+                        plastic_viscosity, ..
+                    } = fluid.rheology
+                    else {
+                        return Err(self.error(
+                            src,
+                            "the scenario's mud is a power-law fluid: a calibration keeps a Bingham mud's plastic_viscosity and yield_point".into(),
+                        ));
+                    };
+                    let yield_point = self
+                        .value("yield_point")
+                        .ok_or_else(|| self.missing(src, "mud (yield_point)"))?;
+                    PressureModel::Circuit {
+                        fluid: edrill::hydraulics::Fluid {
+                            rheology: Rheology::Bingham {
+                                plastic_viscosity: self
+                                    .value("plastic_viscosity")
+                                    .unwrap_or(plastic_viscosity),
+                                yield_point,
+                            },
+                            ..fluid
+                        },
+                        circuit,
+                    }
+                }
+            };
+            spec.pressure
+                .validate()
+                .map_err(|e| self.error(src, format!("the kept pump law: {e}")))?;
+        }
+        if self.takes("drives") {
+            let pump = spec.rig.pump.efficiency;
+            let drives = [
+                ("rotary_efficiency", &mut spec.rig.rotary, 1.0),
+                ("mast_efficiency", &mut spec.rig.mast, 1.0),
+                ("pump_set_efficiency", &mut spec.rig.pump_drive, pump),
+            ];
+            let mut found = 0;
+            for (name, drive, share) in drives {
+                let Some(eta) = self.value(name) else {
+                    continue;
+                };
+                let motor = eta / (share * drive.gearbox.efficiency);
+                if !(motor > 0.0 && motor <= 1.0) {
+                    return Err(self.error(
+                        src,
+                        format!(
+                            "{name} {eta:.4} over the scenario's gearbox{} ({:.4}) gives a motor efficiency of {motor:.4}, outside (0, 1]",
+                            if share < 1.0 { " and pump" } else { "" },
+                            share * drive.gearbox.efficiency
+                        ),
+                    ));
+                }
+                drive.motor_efficiency = motor;
+                found += 1;
+            }
+            if found == 0 {
+                return Err(self.missing(src, "drive efficiency"));
+            }
+        }
+        Ok(spec)
+    }
 }
 
 fn insert_parameters(
@@ -561,6 +688,58 @@ mod tests {
         assert!(lib.get("c").unwrap().is_none());
         let names: Vec<String> = lib.list().unwrap().into_iter().map(|r| r.name).collect();
         assert_eq!(names, ["a", "b"]);
+    }
+
+    #[test]
+    fn a_circuit_scenario_takes_the_kept_mud_and_refuses_an_impossible_efficiency() {
+        // A Bingham circuit takes μ_p and τ_y as kept (exact); a rotary efficiency above the
+        // scenario's gearbox's is refused at the calibration's name, since η_m would pass 1.
+        let path = temp("mud");
+        let stored = |name: &str, value: f64| StoredParameter {
+            name: name.into(),
+            unit: String::new(),
+            value,
+            standard_error: 0.0,
+            low_95: value,
+            high_95: value,
+        };
+        let mut kept = record("mud");
+        kept.parameters = vec![
+            stored("plastic_viscosity", 0.021),
+            stored("yield_point", 7.5),
+            stored("rotary_efficiency", 0.97),
+        ];
+        Library::open(&path).unwrap().save(&kept).unwrap();
+        let reference = include_str!("../../../scenarios/reference.toml");
+        let text: String = reference
+            .lines()
+            .filter(|l| !l.starts_with("base_pressure") && !l.starts_with("pressure_per_metre"))
+            .map(|l| format!("{l}\n"))
+            .collect::<String>()
+            .replace(
+                "[pump]",
+                "[pump]\ncircuit = { hole_diameter = \"200 mm\", nozzle_area = \"2 cm2\", rheology = \"bingham\", plastic_viscosity = \"15 cP\", yield_point = \"10 Pa\" }",
+            )
+            + &format!(
+                "\n[calibration]\nlibrary = \"{}\"\nname = \"mud\"\ntake = [\"pump\"]\n",
+                path.file_name().unwrap().to_str().unwrap()
+            );
+        let dir = path.parent();
+        let s = crate::parse_str("mud.toml", &text, dir).unwrap();
+        match s.rig.pressure {
+            edrill::hydraulics::PressureModel::Circuit { fluid, .. } => assert_eq!(
+                fluid.rheology,
+                edrill::hydraulics::Rheology::Bingham {
+                    plastic_viscosity: 0.021,
+                    yield_point: 7.5
+                }
+            ),
+            other => panic!("{other:?}"),
+        }
+        let text = text.replace("take = [\"pump\"]", "take = [\"drives\"]");
+        let e = crate::parse_str("mud.toml", &text, dir).unwrap_err();
+        assert_eq!(e.field, "calibration.name", "{e}");
+        assert!(e.message.contains("outside (0, 1]"), "{e}");
     }
 
     #[test]

@@ -29,7 +29,8 @@ pub(crate) struct RawScenario {
     pub job: Option<Spanned<RawJob>>,
     pub torsion: Option<Spanned<RawTorsion>>,
     pub crossing: Option<Spanned<RawCrossing>>,
-    /// `[calibration]`: the wall friction and the soil from a kept calibration.
+    /// `[calibration]`: the wall friction, the soil, the pump law and the drive efficiencies from
+    /// a kept calibration.
     pub calibration: Option<Spanned<RawCalibration>>,
 }
 
@@ -41,7 +42,7 @@ pub(crate) struct RawCalibration {
     pub library: Spanned<String>,
     /// The calibration's name in it.
     pub name: Spanned<String>,
-    /// What to take: `"friction"`, `"soil"` (default: both).
+    /// What to take: `"friction"`, `"soil"`, `"pump"`, `"drives"` (default: the first two).
     pub take: Option<Spanned<Vec<String>>>,
 }
 

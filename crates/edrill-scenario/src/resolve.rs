@@ -47,12 +47,21 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
         .as_ref()
         .map(|s| crate::power::soil(src, Some(s)))
         .transpose()?;
-    let (string, soil) = match raw.calibration.as_ref() {
-        Some(c) => crate::library::apply(src, c, &raw, base_dir, string, soil)?,
+    let calibration = raw
+        .calibration
+        .as_ref()
+        .map(|c| crate::library::load(src, c, base_dir))
+        .transpose()?;
+    let (string, soil) = match &calibration {
+        Some(c) => c.string_and_soil(src, &raw, string, soil)?,
         None => (string, soil),
     };
     let rods = string.rods();
     let rig = crate::power::rig(src, &raw, rods, fluid_density)?;
+    let rig = match &calibration {
+        Some(c) => c.rig(src, rig)?,
+        None => rig,
+    };
     let cutting = crate::power::cutting_law(src, raw.cutting.as_ref())?;
     let tracks = raw
         .tracks
