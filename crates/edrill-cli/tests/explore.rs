@@ -354,3 +354,42 @@ fn an_optimisation_that_cannot_start_is_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not feasible"));
 }
+
+#[test]
+fn the_crossings_dynamic_job_keeps_its_rotary_within_its_envelope() {
+    // The crossing's ream on the dynamic string stalls (the rotary slows while the string winds
+    // up). The profile logs the rotary's own speed, so every stroke's torque lies within the
+    // envelope at that speed (1e-9) and the limit use is 100 %, not the 211 % that the pass's set
+    // speed's envelope gave.
+    let e = edrill_scenario::example("crossing").unwrap();
+    let text = e
+        .text
+        .replace("string = \"quasi-static\"", "string = \"dynamic\"");
+    let s = edrill_scenario::parse_str("crossing-dynamic", &text, None).unwrap();
+    let job = s.job().unwrap();
+    let r = job.simulate(None).unwrap();
+    assert!(matches!(
+        r.ending,
+        edrill::mission::Ending::Interrupted(edrill::mission::Interruption::ToolStalled { .. })
+    ));
+    let strokes: Vec<_> = r
+        .samples
+        .iter()
+        .filter(|s| s.activity == edrill::mission::state::Activity::Stroke)
+        .collect();
+    let set = strokes[0].rotary_speed;
+    assert!(
+        strokes.iter().any(|s| s.rotary_speed < 0.5 * set),
+        "the rotary slows"
+    );
+    for p in &strokes {
+        let limit = job.rig.rotary.max_output_effort(p.rotary_speed);
+        assert!(
+            p.rig_torque <= limit * (1.0 + 1e-9),
+            "{} > {limit}",
+            p.rig_torque
+        );
+    }
+    let use_ = JobFigures::of(&job, &r).limit_use.rotary;
+    assert!((use_ - 1.0).abs() < 1e-9, "{use_}");
+}

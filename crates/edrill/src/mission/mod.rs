@@ -430,9 +430,11 @@ pub struct ProfileStep {
     pub tool_position: f64,
     /// Carriage position along the mast from its back end, m.
     pub mast_position: f64,
-    /// Tool speed, m/s (positive toward the rig).
+    /// Tool speed, m/s (positive toward the rig): the pass's advance, or on the dynamic string
+    /// the tool's own.
     pub axial_speed: f64,
-    /// Rotary speed, rad/s.
+    /// Rotary speed, rad/s: the pass's, or on the dynamic string the rotary's own (it slows
+    /// into a stall).
     pub rotary_speed: f64,
     /// Axial force at the rig, N (tension positive).
     pub rig_force: f64,
@@ -1109,7 +1111,8 @@ impl Job {
         seen.stalled = loads.stalled.clone();
         // The dynamic string replaces the rigid one's rotary and mast loads, and its stall the
         // envelope checks (its drives saturate instead of failing).
-        let (rig_torque, rotary_power, rig_force, mast_power) = match dynamic {
+        // Its speeds too: the rotary's and the tool's, which fall in a stall.
+        let (rig_torque, rotary_power, rig_force, mast_power, omega, v) = match dynamic {
             Some(stroke) => {
                 let sample = stroke.at(t);
                 seen.stalled = stroke.stall(t).or(seen
@@ -1120,6 +1123,8 @@ impl Job {
                     sample.rotary_power_w,
                     sample.mast_force_n,
                     sample.mast_force_n * sample.advance_m_s,
+                    sample.rotary_speed_rad_s,
+                    sample.advance_m_s.copysign(loads.v),
                 )
             }
             None => (
@@ -1127,6 +1132,8 @@ impl Job {
                 loads.rig.torque * loads.omega,
                 loads.rig.axial_force,
                 loads.rig.axial_force * loads.v,
+                loads.omega,
+                loads.v,
             ),
         };
         let power = self.stroke_power(rotary_power, mast_power, loads.flow, loads.pressure);
@@ -1138,8 +1145,8 @@ impl Job {
                 activity: Activity::Stroke,
                 tool_position: progress.tool,
                 mast_position: progress.carriage,
-                axial_speed: loads.v,
-                rotary_speed: loads.omega,
+                axial_speed: v,
+                rotary_speed: omega,
                 rig_force,
                 rig_torque,
                 pump_pressure: loads.pressure,

@@ -472,6 +472,29 @@ fn the_dynamic_string_reports_the_blockage() {
         }
         other => panic!("{other:?}"),
     }
+    // The profile logs the string's own speeds: the rotary's torque stays within the drive's
+    // envelope at the speed it turns (1e-9), and the rotary's output is that torque times that
+    // speed (1e-12). (The crossing's dynamic job, where the rotary slows into the stall, is
+    // `the_crossings_dynamic_job_keeps_its_rotary_within_its_envelope` in the CLI's tests.)
+    let strokes: Vec<&ProfileStep> = r
+        .samples
+        .iter()
+        .filter(|s| s.activity == Activity::Stroke)
+        .collect();
+    for s in strokes {
+        let limit = j.rig.rotary.max_output_effort(s.rotary_speed);
+        assert!(
+            s.rig_torque <= limit * (1.0 + 1e-9),
+            "{} > {limit}",
+            s.rig_torque
+        );
+        assert_relative_eq!(
+            s.power.rotary,
+            (s.rig_torque * s.rotary_speed).max(0.0),
+            max_relative = 1e-12,
+            epsilon = 1e-9
+        );
+    }
 }
 
 #[test]
