@@ -102,8 +102,18 @@ impl DriveCalibration {
     }
 }
 
-/// Ordinary least squares of `y` on the columns of `x`: the estimate and its spread.
-fn least_squares(x: DMatrix<f64>, y: &[f64]) -> Result<(Vec<f64>, Spread), CalibrationError> {
+/// An ordinary least-squares fit.
+struct LinearFit {
+    /// The estimate.
+    theta: Vec<f64>,
+    /// Its spread.
+    spread: Spread,
+    /// `y − Xθ`.
+    residuals: Vec<f64>,
+}
+
+/// Ordinary least squares of `y` on the columns of `x`.
+fn least_squares(x: DMatrix<f64>, y: &[f64]) -> Result<LinearFit, CalibrationError> {
     let y = DVector::from_column_slice(y);
     let theta = x
         .clone()
@@ -111,8 +121,11 @@ fn least_squares(x: DMatrix<f64>, y: &[f64]) -> Result<(Vec<f64>, Spread), Calib
         .solve(&y, 1e-14)
         .map_err(|e| CalibrationError::NotConverged(e.to_string()))?;
     let r = &y - &x * &theta;
-    let s = spread(&x, r.as_slice())?;
-    Ok((theta.iter().copied().collect(), s))
+    Ok(LinearFit {
+        spread: spread(&x, r.as_slice())?,
+        theta: theta.iter().copied().collect(),
+        residuals: r.iter().copied().collect(),
+    })
 }
 
 /// Whether the columns of `x` (scaled to unit length) are parallel.
@@ -174,21 +187,20 @@ fn fit_pump(
     model: &PressureModel,
     out: &mut DriveCalibration,
 ) -> Result<(), CalibrationError> {
-    let (fitted, rows, spread, kinds, values) = match *model {
+    let (fitted, rows, lsq, kinds) = match *model {
         PressureModel::Linear { .. } => {
             let x = DMatrix::from_fn(rows.len(), 2, |r, c| if c == 0 { 1.0 } else { rows[r].1 });
             let y: Vec<f64> = rows.iter().map(|r| r.3).collect();
-            let (theta, s) = least_squares(x, &y)?;
+            let lsq = least_squares(x, &y)?;
             let fitted = PressureModel::Linear {
-                base_pressure: theta[0],
-                loss_per_metre: theta[1],
+                base_pressure: lsq.theta[0],
+                loss_per_metre: lsq.theta[1],
             };
             (
                 fitted,
                 rows.to_vec(),
-                s,
+                lsq,
                 vec![ParameterKind::BasePressure, ParameterKind::PressurePerMetre],
-                theta,
             )
         }
         PressureModel::Circuit { fluid, circuit } => {
@@ -242,13 +254,13 @@ fn fit_pump(
                     "μ_p and τ_y cannot be told apart at one flow: τ_y alone is fitted, with the scenario's μ_p = {mu_given} Pa s held; log steady states at two flows or more to fit both"
                 ));
             }
-            let solve = |rows: &[PumpRow]| -> Result<(Vec<f64>, Spread, Fluid), CalibrationError> {
+            let solve = |rows: &[PumpRow]| -> Result<(LinearFit, Fluid), CalibrationError> {
                 let (x, y) = fit(rows, both);
-                let (theta, s) = least_squares(x, &y)?;
+                let lsq = least_squares(x, &y)?;
                 let (mu, tau) = if both {
-                    (theta[0], theta[1])
+                    (lsq.theta[0], lsq.theta[1])
                 } else {
-                    (mu_given, theta[0])
+                    (mu_given, lsq.theta[0])
                 };
                 let fluid = Fluid {
                     rheology: Rheology::Bingham {
@@ -257,7 +269,7 @@ fn fit_pump(
                     },
                     ..fluid
                 };
-                Ok((theta, s, fluid))
+                Ok((lsq, fluid))
             };
             // The laminar samples by the scenario's mud, then by the fitted one until the set
             // holds (a fit to turbulent samples can make them look laminar).
@@ -282,14 +294,10 @@ fn fit_pump(
                 if kept.len() < 3 {
                     break;
                 }
-                let (theta, s, f) = solve(&kept)?;
+                let (lsq, f) = solve(&kept)?;
                 fitted = f;
-                fit_of = Some((theta, s));
+                fit_of = Some(lsq);
                 if model(fitted).validate().is_err() {
-                    out.warnings.push(format!(
-                        "the fitted mud is not physical ({:?}): the log does not follow the circuit model",
-                        fitted.rheology
-                    ));
                     break;
                 }
                 let next = laminar_by(fitted);
@@ -298,7 +306,7 @@ fn fit_pump(
                 }
                 kept = next;
             }
-            let Some((theta, s)) = fit_of else {
+            let Some(lsq) = fit_of else {
                 out.warnings.push(format!(
                     "{} of {} steady-state samples flow laminar: the mud is not fitted",
                     kept.len(),
@@ -319,27 +327,35 @@ fn fit_pump(
             } else {
                 vec![ParameterKind::YieldPoint]
             };
-            (model(fitted), rows, s, kinds, theta)
+            (model(fitted), rows, lsq, kinds)
         }
     };
-    for (k, (kind, value)) in kinds.into_iter().zip(values).enumerate() {
+    let spread = &lsq.spread;
+    for (k, (kind, value)) in kinds.into_iter().zip(&lsq.theta).enumerate() {
         let se = spread.cov[(k, k)].max(0.0).sqrt();
         out.parameters
-            .push(Parameter::new(kind, value, se, spread.t));
+            .push(Parameter::new(kind, *value, se, spread.t));
     }
     out.pressure_noise = Some(spread.s2.sqrt());
+    // The fit's own prediction: the model's on laminar samples, and finite if it is not physical.
     out.pressure_residuals = rows
         .iter()
-        .map(|&(i, s, q, p)| PressureResidual {
+        .zip(&lsq.residuals)
+        .map(|(&(i, s, q, p), r)| PressureResidual {
             sample: i,
             t: log.time[i],
             s,
             flow: q,
             pressure: p,
-            fitted_pressure: fitted.pressure_unchecked(q, s, 0.0).total,
+            fitted_pressure: p - r,
         })
         .collect();
-    out.pressure_model = Some(fitted);
+    match fitted.validate() {
+        Ok(()) => out.pressure_model = Some(fitted),
+        Err(e) => out.warnings.push(format!(
+            "the fitted pump law is not physical ({e}): the log does not follow the scenario's pump law; its values are reported, not kept as a law"
+        )),
+    }
     Ok(())
 }
 
@@ -373,8 +389,10 @@ fn fit_efficiency(
     }
     let x = DMatrix::from_fn(rows.len(), 1, |i, _| rows[i].0);
     let y: Vec<f64> = rows.iter().map(|r| r.1).collect();
-    let (k, s) = least_squares(x, &y)?;
-    let (k, se) = (k[0], s.cov[(0, 0)].max(0.0).sqrt());
+    let LinearFit {
+        theta, spread: s, ..
+    } = least_squares(x, &y)?;
+    let (k, se) = (theta[0], s.cov[(0, 0)].max(0.0).sqrt());
     let (k_low, k_high) = (k - s.t * se, k + s.t * se);
     if !(k_low > 0.0) {
         out.warnings.push(format!(

@@ -735,3 +735,37 @@ fn the_drives_bootstrap_agrees_with_their_covariance_intervals() {
         }
     }
 }
+
+#[test]
+fn a_pump_law_the_log_does_not_follow_is_reported_not_kept() {
+    // Pressure falling with the rods in the hole: the linear law's loss per metre comes out
+    // negative; reported with a warning and finite residuals (the fit's own line), no law kept.
+    let mut log = pumped_log(LINEAR, &FLOWS);
+    let p = log.pump_pressure.as_mut().unwrap();
+    for (p, s) in p.iter_mut().zip(&log.tool_position) {
+        if *p > 0.0 {
+            *p = 40e5 - 0.1e5 * s;
+        }
+    }
+    let c = drives_of(&log, &LINEAR);
+    approx::assert_relative_eq!(
+        value(&c, ParameterKind::PressurePerMetre),
+        -0.1e5,
+        max_relative = 1e-9
+    );
+    assert!(c.pressure_model.is_none());
+    assert!(!c.pressure_residuals.is_empty());
+    for r in &c.pressure_residuals {
+        approx::assert_relative_eq!(r.fitted_pressure, r.pressure, max_relative = 1e-9);
+    }
+    assert!(
+        c.warnings.iter().any(|w| w.contains("not physical")),
+        "{:?}",
+        c.warnings
+    );
+    assert!(
+        c.parameters
+            .iter()
+            .all(|p| p.value.is_finite() && p.low.is_finite())
+    );
+}
