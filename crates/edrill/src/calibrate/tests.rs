@@ -406,9 +406,16 @@ fn the_bootstrap_agrees_with_the_covariance_intervals() {
     let options = FitOptions::default();
     let c = calibrate(&log, &inp, &options).unwrap();
     let b = bootstrap(&log, &inp, &options, &c, 200, 7).unwrap();
-    for (p, bi) in c.parameters.iter().zip(&b) {
+    assert_bootstrap_agrees(&c.parameters, &b, 200);
+}
+
+/// Each of 200 refits converged, each percentile interval holds its estimate, and its width is
+/// within 30 % of the covariance interval's.
+fn assert_bootstrap_agrees(parameters: &[Parameter], boot: &[BootstrapInterval], refits: usize) {
+    assert_eq!(parameters.len(), boot.len());
+    for (p, bi) in parameters.iter().zip(boot) {
         assert_eq!(p.kind, bi.kind);
-        assert_eq!(bi.refits, 200);
+        assert_eq!(bi.refits, refits);
         assert!(bi.low <= p.value && p.value <= bi.high, "{p:?} {bi:?}");
         let ratio = (bi.high - bi.low) / (p.high - p.low);
         eprintln!(
@@ -722,17 +729,7 @@ fn the_drives_bootstrap_agrees_with_their_covariance_intervals() {
         let c = calibrate_drives(&log, &seg, &given).unwrap();
         assert_eq!(c.parameters.len(), 5);
         let b = bootstrap_drives(&log, &seg, &given, &c, 200, 7).unwrap();
-        for (p, bi) in c.parameters.iter().zip(&b) {
-            assert_eq!(p.kind, bi.kind);
-            assert_eq!(bi.refits, 200);
-            assert!(bi.low <= p.value && p.value <= bi.high, "{p:?} {bi:?}");
-            let ratio = (bi.high - bi.low) / (p.high - p.low);
-            eprintln!(
-                "{}: bootstrap width / covariance width = {ratio:.3}",
-                p.kind.name()
-            );
-            assert!((ratio - 1.0).abs() < 0.3, "{}: {ratio}", p.kind.name());
-        }
+        assert_bootstrap_agrees(&c.parameters, &b, 200);
     }
 }
 
