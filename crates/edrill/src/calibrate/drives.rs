@@ -31,8 +31,8 @@
 
 use super::DriveLog;
 use super::fit::{
-    BootstrapInterval, CalibrationError, DriveKind, Parameter, ParameterKind, Spread,
-    percentile_interval, spread,
+    BootstrapInterval, CalibrationError, DriveKind, Parameter, ParameterKind, Spread, draw,
+    residual_bootstrap, spread,
 };
 use super::segment::Segmentation;
 use crate::hydraulics::{
@@ -499,8 +499,6 @@ pub fn bootstrap_drives(
     resamples: usize,
     seed: u64,
 ) -> Result<Vec<BootstrapInterval>, CalibrationError> {
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let pressure_pool: Vec<f64> = fitted
         .pressure_residuals
         .iter()
@@ -518,13 +516,11 @@ pub fn bootstrap_drives(
                 .collect()
         })
         .collect();
-    let mut values: Vec<Vec<f64>> = vec![Vec::new(); fitted.parameters.len()];
-    for _ in 0..resamples {
+    residual_bootstrap(&fitted.parameters, resamples, seed, |rng| {
         let mut l = log.clone();
         if let Some(p) = l.pump_pressure.as_mut() {
             for r in &fitted.pressure_residuals {
-                p[r.sample] =
-                    r.fitted_pressure + pressure_pool[rng.random_range(0..pressure_pool.len())];
+                p[r.sample] = r.fitted_pressure + draw(&pressure_pool, rng);
             }
         }
         for r in &fitted.power_residuals {
@@ -535,23 +531,11 @@ pub fn bootstrap_drives(
                 DriveKind::Pump => l.pump_power.as_mut(),
             };
             if let Some(e) = channel {
-                let pool = &power_pools[d];
-                e[r.sample] = r.fitted_electrical + pool[rng.random_range(0..pool.len())];
+                e[r.sample] = r.fitted_electrical + draw(&power_pools[d], rng);
             }
         }
-        let Ok(c) = calibrate_drives(&l, segmentation, pressure) else {
-            continue;
-        };
-        for (v, p) in values.iter_mut().zip(&fitted.parameters) {
-            if let Some(q) = c.parameter(p.kind) {
-                v.push(q.value);
-            }
-        }
-    }
-    fitted
-        .parameters
-        .iter()
-        .zip(values)
-        .map(|(p, v)| percentile_interval(p.kind, v))
-        .collect()
+        calibrate_drives(&l, segmentation, pressure)
+            .ok()
+            .map(|c| c.parameters)
+    })
 }

@@ -946,8 +946,6 @@ pub fn bootstrap(
     resamples: usize,
     seed: u64,
 ) -> Result<Vec<BootstrapInterval>, CalibrationError> {
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let torque_res: Vec<f64> = fitted
         .residuals
         .iter()
@@ -975,27 +973,47 @@ pub fn bootstrap(
         CutUnknowns::SpecificEnergyOverEfficiency
     };
     let refit_input = CalibrationInput { unknowns, ..*input };
-    let mut values: Vec<Vec<f64>> = vec![Vec::new(); fitted.parameters.len()];
-    for _ in 0..resamples {
+    residual_bootstrap(&fitted.parameters, resamples, seed, |rng| {
         let mut l = log.clone();
         for r in &fitted.residuals {
-            l.rig_torque[r.sample] =
-                r.fitted_torque + torque_res[rng.random_range(0..torque_res.len())];
-            l.rig_force[r.sample] =
-                r.fitted_force + force_res[rng.random_range(0..force_res.len())];
+            l.rig_torque[r.sample] = r.fitted_torque + draw(&torque_res, rng);
+            l.rig_force[r.sample] = r.fitted_force + draw(&force_res, rng);
         }
-        let Ok(c) = calibrate(&l, &refit_input, &refit_options) else {
+        calibrate(&l, &refit_input, &refit_options)
+            .ok()
+            .map(|c| c.parameters)
+    })
+}
+
+/// A residual drawn with replacement from a non-empty `pool`.
+pub(crate) fn draw(pool: &[f64], rng: &mut rand_chacha::ChaCha8Rng) -> f64 {
+    use rand::Rng;
+    pool[rng.random_range(0..pool.len())]
+}
+
+/// Percentile intervals of `parameters` from `resamples` refits, each made by `refit` from a
+/// ChaCha8 stream seeded by `seed`; a refit that fails (`None`) is left out and counted out of
+/// [`BootstrapInterval::refits`].
+pub(crate) fn residual_bootstrap(
+    parameters: &[Parameter],
+    resamples: usize,
+    seed: u64,
+    mut refit: impl FnMut(&mut rand_chacha::ChaCha8Rng) -> Option<Vec<Parameter>>,
+) -> Result<Vec<BootstrapInterval>, CalibrationError> {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); parameters.len()];
+    for _ in 0..resamples {
+        let Some(refitted) = refit(&mut rng) else {
             continue;
         };
-        if c.parameters.len() != values.len() {
-            continue;
-        }
-        for (v, p) in values.iter_mut().zip(&c.parameters) {
-            v.push(p.value);
+        for (v, p) in values.iter_mut().zip(parameters) {
+            if let Some(q) = refitted.iter().find(|q| q.kind == p.kind) {
+                v.push(q.value);
+            }
         }
     }
-    fitted
-        .parameters
+    parameters
         .iter()
         .zip(values)
         .map(|(p, v)| percentile_interval(p.kind, v))
@@ -1003,7 +1021,7 @@ pub fn bootstrap(
 }
 
 /// The 2.5 % and 97.5 % quantiles of a parameter's bootstrap refits.
-pub(crate) fn percentile_interval(
+fn percentile_interval(
     kind: ParameterKind,
     mut refits: Vec<f64>,
 ) -> Result<BootstrapInterval, CalibrationError> {
