@@ -206,6 +206,117 @@ fn the_jobs_own_ream_is_calibrated_back_to_its_scenario() {
     );
 }
 
+#[test]
+fn a_log_cut_at_eight_operating_points_gives_the_tools_efficiency_map() {
+    // A ream over the paper scenario's bore simulated by edrill's models without noise, stroke
+    // r at the illustrative map's point r mod 8 and η there from that map, SE the scenario's:
+    // each point's η in the JSON within 1e-6, the summary lists the points and the map, and the
+    // written scenario's map is the truth's (1e-5, the written digits).
+    use edrill::calibrate::synthetic;
+    use edrill::cutting::EfficiencyMap;
+    let d = dir("map");
+    let scenario = paper_scenario(&d);
+    let s = edrill_scenario::load(&scenario).unwrap();
+    let power = s.power.as_ref().unwrap();
+    let stations = s.bore.path.stations(s.bore.step, f64::INFINITY).unwrap();
+    let geometry = edrill::friction::StringGeometry::from_stations(&stations);
+    let points = edrill::cutting::efficiency_map::illustrative_points();
+    let truth = EfficiencyMap::fit(&points).unwrap();
+    let speeds: Vec<(f64, f64)> = points.iter().map(|p| (p.advance, p.rotary_speed)).collect();
+    let mut plan = synthetic::ream_plan(geometry.length(), 3.0, 0.5, 0.35 / 60.0, 8.0);
+    synthetic::at_operating_points(&mut plan, &speeds);
+    let se = power.soil.specific_energy;
+    let quotient = |st: &synthetic::Step| se / truth.efficiency(st.v, st.omega);
+    let log = synthetic::simulate(
+        &plan,
+        &synthetic::Truth {
+            geometry: &geometry,
+            string: s.string.friction(),
+            face: power.tool.face,
+            thrust: 20e3,
+            mu_beta: 0.15,
+            quotient: &quotient,
+        },
+        (0.0, 0.0),
+        0,
+    );
+    let mut csv = String::from(
+        "t_s,tool_position_m,rotary_speed_rpm,rig_torque_nm,rig_force_kn,axial_speed_m_per_min\n",
+    );
+    for (i, v) in log.axial_speed.as_ref().unwrap().iter().enumerate() {
+        csv.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            log.time[i],
+            log.tool_position[i],
+            log.rotary_speed[i] * 60.0 / std::f64::consts::TAU,
+            log.rig_torque[i],
+            log.rig_force[i] / 1e3,
+            v * 60.0
+        ));
+    }
+    let path = d.join("map-log.csv");
+    std::fs::write(&path, csv).unwrap();
+    let written = d.join("mapped.toml");
+    let args = [
+        "calibrate",
+        path.to_str().unwrap(),
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--fit",
+        "eta-map",
+        "--thrust",
+        "20 kN",
+        "--write-scenario",
+        written.to_str().unwrap(),
+    ];
+    let v = json(&[&args[..], &["--json"]].concat());
+    let fitted = v["operating_points"].as_array().unwrap();
+    assert_eq!(fitted.len(), 8, "{}", v["operating_points"]);
+    let p = v["parameters"].as_array().unwrap();
+    for (k, o) in fitted.iter().enumerate() {
+        let row = p
+            .iter()
+            .find(|r| r["name"] == format!("tool_efficiency[{k}]"))
+            .unwrap();
+        let (adv, w) = (
+            o["advance"].as_f64().unwrap(),
+            o["rotary_speed"].as_f64().unwrap(),
+        );
+        let eta = row["value"].as_f64().unwrap();
+        let want = truth.efficiency(adv, w);
+        assert!(
+            (eta / want - 1.0).abs() < 1e-6,
+            "point {k}: {eta} against {want}"
+        );
+    }
+    assert!(v["efficiency_map"]["rms_residual"].as_f64().unwrap() < 1e-6);
+    let out = edrill(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        summary.contains("operating point 7: 0.800 m/min, 100.0 rpm")
+            && summary.contains("efficiency map η(v, ω) through the 8 points"),
+        "{summary}"
+    );
+    let written = edrill_scenario::load(&written).unwrap();
+    let Some(edrill::cutting::ToolEfficiency::Map(map)) =
+        written.power.as_ref().map(|p| p.tool.efficiency.clone())
+    else {
+        panic!("no map written")
+    };
+    for p in &points {
+        let (a, b) = (
+            map.efficiency(p.advance, p.rotary_speed),
+            truth.efficiency(p.advance, p.rotary_speed),
+        );
+        assert!((a / b - 1.0).abs() < 1e-5, "{p:?}: {a} against {b}");
+    }
+}
+
 /// The pump law's and the drives' parameters, fitted besides the cut's.
 const DRIVES: [&str; 5] = [
     "base_pressure",

@@ -1,5 +1,6 @@
 //! A scenario rewritten with calibrated values: `[friction] mu`, `[soil] specific_energy`,
-//! `[tool] efficiency`, the pump law's `[pump] base_pressure` and `pressure_per_metre`, and the
+//! `[tool] efficiency` or `efficiency_points` (the tool's other efficiency keys removed), the
+//! pump law's `[pump] base_pressure` and `pressure_per_metre`, and the
 //! mud's `[pump.circuit] plastic_viscosity` and `yield_point` replaced in the scenario's own text
 //! (its other lines and comments kept), then validated like any scenario.
 //!
@@ -22,6 +23,8 @@ pub struct Calibrated {
     pub specific_energy: Option<f64>,
     /// The tool's constant efficiency.
     pub efficiency: Option<f64>,
+    /// The tool's efficiency at measured operating points (a map η(v, ω)), SI.
+    pub efficiency_points: Option<Vec<edrill::cutting::EfficiencyPoint>>,
     /// The paper's pump law: the base pressure, Pa, and the loss per metre, Pa/m.
     pub pump_law: Option<(f64, f64)>,
     /// The mud's plastic viscosity, Pa·s, and yield point, Pa, each where fitted (circuit model).
@@ -74,6 +77,36 @@ fn set(text: &str, table: &str, name: &str, value: &str, note: &str) -> String {
     out
 }
 
+/// `text` without `table.key` (its line, and the lines of a multi-line array it opens).
+fn remove(text: &str, table: &str, name: &str) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out: Vec<&str> = Vec::with_capacity(lines.len());
+    let mut current = None;
+    let mut open = 0i32;
+    for line in lines {
+        if open > 0 {
+            open += depth(line);
+            continue;
+        }
+        if let Some(h) = header(line) {
+            current = Some(h);
+        } else if current.as_deref() == Some(table) && key(line) == Some(name) {
+            open = depth(line);
+            continue;
+        }
+        out.push(line);
+    }
+    let mut text = out.join("\n");
+    text.push('\n');
+    text
+}
+
+/// Brackets a line opens less those it closes, outside its comment.
+fn depth(line: &str) -> i32 {
+    let code = line.split('#').next().unwrap_or("");
+    code.matches('[').count() as i32 - code.matches(']').count() as i32
+}
+
 /// The scenario `text` (named `name`, files relative to `base_dir`) with `values` written in,
 /// validated; returns the new text, its scenario, and what could not be written.
 pub fn rewrite(
@@ -104,8 +137,30 @@ pub fn rewrite(
             &note,
         );
     }
+    let tool_keys = ["efficiency", "efficiency_map_file", "efficiency_points"];
     if let Some(eta) = values.efficiency {
+        for k in &tool_keys[1..] {
+            out = remove(&out, "tool", k);
+        }
         out = set(&out, "tool", "efficiency", &format!("{eta:.6}"), &note);
+    }
+    if let Some(points) = &values.efficiency_points {
+        for k in tool_keys {
+            out = remove(&out, "tool", k);
+        }
+        let rows: Vec<String> = points
+            .iter()
+            .map(|p| {
+                format!(
+                    "{{ advance = \"{:.6} m/min\", rotary_speed = \"{:.4} rpm\", efficiency = {:.6} }}",
+                    p.advance * 60.0,
+                    edrill::units::to_rpm(p.rotary_speed),
+                    p.efficiency
+                )
+            })
+            .collect();
+        let value = format!("[{}]", rows.join(", "));
+        out = set(&out, "tool", "efficiency_points", &value, &note);
     }
     if let Some((base, per_metre)) = values.pump_law {
         let bar = |p: f64| format!("\"{:.6} bar\"", p / 1e5);
@@ -161,6 +216,7 @@ mod tests {
                 mu_beta: Some(0.1234),
                 specific_energy: Some(12.5 * 3.6e6),
                 efficiency: Some(0.4),
+                efficiency_points: None,
                 pump_law: Some((18.5e5, 0.0123e5)),
                 mud: (None, None),
                 source: "log.csv".into(),
@@ -194,6 +250,56 @@ mod tests {
             text.matches("specific_energy = ").count(),
             REFERENCE.matches("specific_energy = ").count()
         );
+    }
+
+    #[test]
+    fn efficiency_points_replace_the_tools_constant_or_its_multi_line_points() {
+        // The map read back through the scenario is the map through the points (1e-5 at each:
+        // the written digits of the speeds); the constant, or a multi-line array, is gone.
+        let points = edrill::cutting::efficiency_map::illustrative_points();
+        let values = Calibrated {
+            efficiency_points: Some(points.clone()),
+            source: "log.csv".into(),
+            ..Default::default()
+        };
+        let rows: String = [
+            (0.1, 40),
+            (0.1, 80),
+            (0.3, 40),
+            (0.3, 80),
+            (0.6, 60),
+            (0.6, 100),
+        ]
+        .iter()
+        .map(|(v, w)| {
+            format!(
+                "  {{ advance = \"{v} m/min\", rotary_speed = \"{w} rpm\", efficiency = 0.3 }},\n"
+            )
+        })
+        .collect();
+        let multi_line = REFERENCE.replace(
+            "efficiency = 0.35 ",
+            &format!("efficiency_points = [\n{rows}] #"),
+        );
+        assert_ne!(multi_line, REFERENCE);
+        for text in [REFERENCE, multi_line.as_str()] {
+            let (out, s, left_out) = rewrite("t.toml", text, None, &values).unwrap();
+            assert!(left_out.is_empty());
+            assert_eq!(out.matches("efficiency_points").count(), 1, "{out}");
+            let Some(edrill::cutting::ToolEfficiency::Map(map)) =
+                s.power.as_ref().map(|p| p.tool.efficiency.clone())
+            else {
+                panic!("no map in {out}")
+            };
+            let exact = edrill::cutting::EfficiencyMap::fit(&points).unwrap();
+            for p in &points {
+                let (eta, want) = (
+                    map.efficiency(p.advance, p.rotary_speed),
+                    exact.efficiency(p.advance, p.rotary_speed),
+                );
+                assert!((eta / want - 1.0).abs() < 1e-5, "{p:?}: {eta} {want}");
+            }
+        }
     }
 
     #[test]

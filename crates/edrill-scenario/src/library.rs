@@ -85,9 +85,10 @@ pub enum LibraryError {
 /// One stored parameter (SI value).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StoredParameter {
-    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`, `base_pressure`,
-    /// `pressure_per_metre`, `plastic_viscosity`, `yield_point`, `rotary_efficiency`,
-    /// `mast_efficiency`, `pump_set_efficiency` (`edrill::calibrate::ParameterKind::name`).
+    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`,
+    /// `tool_efficiency[0]` (at an operating point), `base_pressure`, `pressure_per_metre`,
+    /// `plastic_viscosity`, `yield_point`, `rotary_efficiency`, `mast_efficiency`,
+    /// `pump_set_efficiency` (`edrill::calibrate::ParameterKind::name`).
     pub name: String,
     /// SI unit: `1`, `Pa`, `Pa/m` or `Pa s`.
     pub unit: String,

@@ -37,8 +37,8 @@ fn bench(c: &mut Criterion) {
         0.35 / 60.0,
         80.0 * std::f64::consts::TAU / 60.0,
     );
-    let quotient = |s: f64| {
-        if s < 0.5 * length {
+    let quotient = |st: &synthetic::Step| {
+        if st.s < 0.5 * length {
             2.0e7 / 0.35
         } else {
             5.0e7 / 0.35

@@ -28,6 +28,9 @@ pub enum Fit {
     Eta,
     /// SE and η_tool both (reported as confounded: their quotient only).
     SeAndEta,
+    /// η_tool at each operating point (advance and rotary speed) the log cuts at, with the
+    /// scenario's soil SE, and the map η(v, ω) through them (six points or more).
+    EtaMap,
 }
 
 #[derive(clap::Args)]
@@ -94,8 +97,8 @@ pub struct Args {
     /// Print a JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
-    /// Write the scenario with the fitted μ·β (μ = μ·β/β, β kept), SE (or η) and pump law in
-    /// place.
+    /// Write the scenario with the fitted μ·β (μ = μ·β/β, β kept), SE (or η, or η's map) and
+    /// pump law in place.
     #[arg(long, value_name = "FILE")]
     pub write_scenario: Option<PathBuf>,
     /// Plot measured against fitted torque, force and pump pressure along the bore as SVG.
@@ -109,9 +112,10 @@ pub struct Args {
 /// A fitted parameter as `--json` prints it.
 #[derive(Serialize)]
 pub struct ParameterRow {
-    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`, `base_pressure`,
-    /// `pressure_per_metre`, `plastic_viscosity`, `yield_point`, `rotary_efficiency`,
-    /// `mast_efficiency`, `pump_set_efficiency`.
+    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`,
+    /// `tool_efficiency[0]` (at an operating point), `base_pressure`, `pressure_per_metre`,
+    /// `plastic_viscosity`, `yield_point`, `rotary_efficiency`, `mast_efficiency`,
+    /// `pump_set_efficiency`.
     pub name: String,
     /// SI unit of the value: `1`, `Pa`, `Pa/m` or `Pa s`.
     pub unit: &'static str,
@@ -134,6 +138,10 @@ pub struct Report {
     pub parameters: Vec<ParameterRow>,
     /// Layers along the bore, m.
     pub layers: Vec<edrill::calibrate::Layer>,
+    /// With `--fit eta-map`: the operating points (SI) whose `tool_efficiency[k]` is fitted.
+    pub operating_points: Vec<edrill::calibrate::OperatingPoint>,
+    /// With `--fit eta-map`: how well the map η(v, ω) fits the points' η, when fitted.
+    pub efficiency_map: Option<edrill::cutting::FitReport>,
     pub boundaries_m: Vec<f64>,
     /// Samples per kind, strokes, rod connections.
     pub samples: usize,
@@ -180,6 +188,8 @@ fn report(log: &str, scenario: &str, n: usize, c: &Calibration, d: &DriveCalibra
             })
             .collect(),
         layers: c.layers.layers.clone(),
+        operating_points: c.operating_points.clone(),
+        efficiency_map: c.efficiency_map().and_then(Result::ok).map(|m| m.fit),
         boundaries_m: c.layers.boundaries.clone(),
         samples: n,
         cutting: seg.count(SampleKind::Cutting),
@@ -256,6 +266,7 @@ fn shown_unit(kind: ParameterKind) -> (f64, &'static str) {
         ParameterKind::YieldPoint => (1.0, " Pa"),
         ParameterKind::WallFriction
         | ParameterKind::Efficiency
+        | ParameterKind::PointEfficiency { .. }
         | ParameterKind::DriveEfficiency { .. } => (1.0, ""),
     }
 }
@@ -321,7 +332,7 @@ fn write_scenario(
             .zip(eta)
             .map(|(q, eta)| q * eta)
         }
-        Fit::Eta => None,
+        Fit::Eta | Fit::EtaMap => None,
     };
     if c.layers.layers.len() > 1 {
         eprintln!(
@@ -349,6 +360,14 @@ fn write_scenario(
         mu_beta: c.parameter(ParameterKind::WallFriction).map(|p| p.value),
         specific_energy,
         efficiency: c.parameter(ParameterKind::Efficiency).map(|p| p.value),
+        efficiency_points: match c.efficiency_map() {
+            Some(Ok(_)) => Some(c.efficiency_points()),
+            Some(Err(e)) => {
+                eprintln!("warning: the tool's efficiency is not written: {e}");
+                None
+            }
+            None => None,
+        },
         pump_law,
         mud,
         source,
@@ -410,6 +429,9 @@ pub fn run(args: &Args) -> Result<()> {
             specific_energy: power.soil.specific_energy,
         },
         Fit::SeAndEta => CutUnknowns::SpecificEnergyAndEfficiency,
+        Fit::EtaMap => CutUnknowns::EfficiencyMap {
+            specific_energy: power.soil.specific_energy,
+        },
     };
     let stations = s
         .bore
@@ -556,6 +578,25 @@ pub fn run(args: &Args) -> Result<()> {
             format!("{v:.4}{unit}"),
             format!("[{lo:.4}, {hi:.4}]{unit}")
         )?;
+    }
+    if !r.operating_points.is_empty() {
+        writeln!(out)?;
+        for (k, o) in r.operating_points.iter().enumerate() {
+            writeln!(
+                out,
+                "  operating point {k}: {:.3} m/min, {:.1} rpm ({} cutting samples)",
+                o.advance * 60.0,
+                edrill::units::to_rpm(o.rotary_speed),
+                o.samples
+            )?;
+        }
+        if let Some(m) = &r.efficiency_map {
+            writeln!(
+                out,
+                "  efficiency map η(v, ω) through the {} points: rms residual {:.4}, largest {:.4}",
+                m.points, m.rms_residual, m.max_residual
+            )?;
+        }
     }
     if !r.layers.is_empty() {
         writeln!(out)?;

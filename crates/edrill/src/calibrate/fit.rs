@@ -4,8 +4,12 @@
 
 use super::DriveLog;
 use super::layers::{ChangePoints, find_layers};
-use super::segment::{SampleKind, Segmentation, Segmenter, segment};
-use crate::cutting::{CuttingError, CuttingLaw, ToolFace};
+use super::segment::{
+    OperatingPoint, SampleKind, Segmentation, Segmenter, operating_points, segment,
+};
+use crate::cutting::{
+    CuttingError, CuttingLaw, EfficiencyMap, EfficiencyPoint, MapError, ToolFace,
+};
 use crate::friction::{StringFriction, StringGeometry, TorqueDragInput, rig_loads_with_tool_at};
 use argmin::core::{Executor, Jacobian, Operator, State};
 use argmin::solver::gaussnewton::GaussNewton;
@@ -31,6 +35,12 @@ pub enum CutUnknowns {
     /// SE per layer and η_tool both, with no SE given: the fit finds them confounded and
     /// reports their product `SE/η` with a warning.
     SpecificEnergyAndEfficiency,
+    /// SE given (Pa, one soil): fit η_tool at each operating point (advance speed, rotary
+    /// speed) the log cuts at, the points of the map `η(v, ω)` ([`Calibration::efficiency_map`]).
+    EfficiencyMap {
+        /// The soil's specific energy taken as known, Pa.
+        specific_energy: f64,
+    },
 }
 
 /// What the fit takes from the scenario (SI).
@@ -72,11 +82,14 @@ pub struct FitOptions {
     pub min_layer_contrast: f64,
     /// Most Gauss–Newton iterations per fit.
     pub max_iterations: u64,
+    /// Fewest cutting samples of an operating point whose η_tool is fitted (fewer: its samples
+    /// are left out, with a warning).
+    pub min_point_samples: usize,
 }
 
 impl Default for FitOptions {
     /// Default segmenter, noise estimated, layers found (at least 8 samples each, at most 8,
-    /// 5 % apart).
+    /// 5 % apart), operating points of at least 8 samples.
     fn default() -> Self {
         Self {
             segmenter: Segmenter::default(),
@@ -86,6 +99,7 @@ impl Default for FitOptions {
             max_layers: 8,
             min_layer_contrast: 0.05,
             max_iterations: 50,
+            min_point_samples: 8,
         }
     }
 }
@@ -132,6 +146,11 @@ pub enum ParameterKind {
     },
     /// η_tool, with SE given.
     Efficiency,
+    /// η_tool at an operating point, with SE given ([`Calibration::operating_points`]).
+    PointEfficiency {
+        /// Index of the operating point.
+        point: usize,
+    },
     /// The paper's pump law: the pressure with no rods in the hole, Pa.
     BasePressure,
     /// The paper's pump law: the pressure added per metre of rods in the hole, Pa/m.
@@ -162,7 +181,7 @@ pub enum DriveKind {
 
 impl ParameterKind {
     /// A name for summaries and keys: `mu_beta`, `se_over_eta[0]`, `specific_energy[1]`,
-    /// `tool_efficiency`, `base_pressure`, `pressure_per_metre`, `plastic_viscosity`,
+    /// `tool_efficiency`, `tool_efficiency[2]`, `base_pressure`, `pressure_per_metre`, `plastic_viscosity`,
     /// `yield_point`, `rotary_efficiency`, `mast_efficiency`, `pump_set_efficiency`.
     pub fn name(&self) -> String {
         match self {
@@ -172,6 +191,7 @@ impl ParameterKind {
             }
             ParameterKind::SpecificEnergy { layer } => format!("specific_energy[{layer}]"),
             ParameterKind::Efficiency => "tool_efficiency".into(),
+            ParameterKind::PointEfficiency { point } => format!("tool_efficiency[{point}]"),
             ParameterKind::BasePressure => "base_pressure".into(),
             ParameterKind::PressurePerMetre => "pressure_per_metre".into(),
             ParameterKind::PlasticViscosity => "plastic_viscosity".into(),
@@ -189,6 +209,7 @@ impl ParameterKind {
         match self {
             ParameterKind::WallFriction
             | ParameterKind::Efficiency
+            | ParameterKind::PointEfficiency { .. }
             | ParameterKind::DriveEfficiency { .. } => "1",
             ParameterKind::SpecificEnergyOverEfficiency { .. }
             | ParameterKind::SpecificEnergy { .. }
@@ -263,6 +284,9 @@ pub struct Calibration {
     pub segmentation: Segmentation,
     /// The layers the cut's parameters belong to.
     pub layers: ChangePoints,
+    /// The operating points whose η_tool is fitted, in the order of their parameters (empty
+    /// unless the fit is [`CutUnknowns::EfficiencyMap`]).
+    pub operating_points: Vec<OperatingPoint>,
     /// Each fitted sample, logged and fitted.
     pub residuals: Vec<Residual>,
     /// Noise of the rig torque, N·m: given, or estimated from the residuals.
@@ -288,6 +312,29 @@ impl Calibration {
     pub fn parameter(&self, kind: ParameterKind) -> Option<&Parameter> {
         self.parameters.iter().find(|p| p.kind == kind)
     }
+
+    /// The fitted η_tool at each operating point, as measured points of a map.
+    pub fn efficiency_points(&self) -> Vec<EfficiencyPoint> {
+        self.operating_points
+            .iter()
+            .enumerate()
+            .filter_map(|(k, o)| {
+                self.parameter(ParameterKind::PointEfficiency { point: k })
+                    .map(|p| EfficiencyPoint {
+                        advance: o.advance,
+                        rotary_speed: o.rotary_speed,
+                        efficiency: p.value,
+                    })
+            })
+            .collect()
+    }
+
+    /// The map `η(v, ω)` through [`Calibration::efficiency_points`] ([`EfficiencyMap::fit`]: six
+    /// points at least, spread over (v, ω), each η in (0, 1]); `None` unless the fit is
+    /// [`CutUnknowns::EfficiencyMap`].
+    pub fn efficiency_map(&self) -> Option<Result<EfficiencyMap, MapError>> {
+        (!self.operating_points.is_empty()).then(|| EfficiencyMap::fit(&self.efficiency_points()))
+    }
 }
 
 /// One measurement the fit uses: a sample's torque or force.
@@ -306,6 +353,8 @@ enum Mode {
     Energy(f64),
     /// [μβ, η] with SE
     Efficiency(f64),
+    /// [μβ, η_0 .. η_{K-1}] with SE, one η per operating point
+    PointEfficiencies(f64),
     /// [μβ, SE_0 .. SE_{K-1}, η]
     Both,
     /// [μβ] only (the friction-only samples)
@@ -318,7 +367,8 @@ struct Model<'a> {
     log: &'a DriveLog,
     speed: Vec<f64>,
     kinds: &'a [SampleKind],
-    layer: Vec<usize>,
+    /// Each cutting sample's group: its layer, or its operating point.
+    group: Vec<usize>,
     rows: Vec<Row>,
     mode: Mode,
     /// Physical parameter = scaled · scale.
@@ -327,7 +377,7 @@ struct Model<'a> {
 }
 
 impl Model<'_> {
-    /// `(SE, η)` of layer `k` from the physical parameters (with only `SE/η` fitted, η is the
+    /// `(SE, η)` of group `k` from the physical parameters (with only `SE/η` fitted, η is the
     /// input's).
     fn se_eta(&self, p: &[f64], k: usize) -> (f64, f64) {
         let eta = self.input.efficiency;
@@ -335,6 +385,7 @@ impl Model<'_> {
             Mode::Quotient => (p[1 + k] * eta, eta),
             Mode::Energy(eta) => (p[1 + k], eta),
             Mode::Efficiency(se) => (se, p[1]),
+            Mode::PointEfficiencies(se) => (se, p[1 + k]),
             Mode::Both => (p[1 + k], p[p.len() - 1]),
             Mode::FrictionOnly => (0.0, eta),
         }
@@ -351,7 +402,7 @@ impl Model<'_> {
             ..self.input.string
         };
         let (tool_force, tool_torque) = if self.kinds[i] == SampleKind::Cutting {
-            let (se, eta) = self.se_eta(p, self.layer[i]);
+            let (se, eta) = self.se_eta(p, self.group[i]);
             let (thrust, torque) = match self.input.law {
                 CuttingLaw::Paper => {
                     let thrust = self.input.thrust;
@@ -577,7 +628,10 @@ pub fn calibrate(
                 "tool efficiency {efficiency} must lie in (0, 1]"
             )));
         }
-        CutUnknowns::Efficiency { specific_energy } if !(specific_energy > 0.0) => {
+        CutUnknowns::Efficiency { specific_energy }
+        | CutUnknowns::EfficiencyMap { specific_energy }
+            if !(specific_energy > 0.0) =>
+        {
             return Err(CalibrationError::BadInput(format!(
                 "specific energy {specific_energy} Pa must be positive"
             )));
@@ -616,7 +670,7 @@ pub fn calibrate(
         log,
         speed,
         kinds: &seg.kinds,
-        layer: vec![0; log.len()],
+        group: vec![0; log.len()],
         rows: rows_of(&|k| k.friction_only()),
         mode: Mode::FrictionOnly,
         scale: Vec::new(),
@@ -679,8 +733,10 @@ pub fn calibrate(
             (log.tool_position[i], q)
         })
         .collect();
-    // 3. Layers.
+    // 3. Layers (one with SE given per operating point: a change of q is η's).
+    let one_soil = matches!(input.unknowns, CutUnknowns::EfficiencyMap { .. });
     let layers = match &options.boundaries {
+        _ if one_soil => find_layers(&apparent, usize::MAX / 4, 1, 0.0),
         Some(b) => {
             let mut b = b.clone();
             b.sort_by(f64::total_cmp);
@@ -712,14 +768,14 @@ pub fn calibrate(
     };
     let k = layers.layers.len().max(1);
     for &i in &cutting {
-        model.layer[i] = layers.layer_at(log.tool_position[i]).min(k - 1);
+        model.group[i] = layers.layer_at(log.tool_position[i]).min(k - 1);
     }
     let q0: Vec<f64> = (0..k)
         .map(|l| {
             let v: Vec<f64> = cutting
                 .iter()
                 .zip(&apparent)
-                .filter(|(i, _)| model.layer[**i] == l)
+                .filter(|(i, _)| model.group[**i] == l)
                 .map(|(_, a)| a.1)
                 .collect();
             if v.is_empty() {
@@ -766,6 +822,43 @@ pub fn calibrate(
             unknowns = CutUnknowns::SpecificEnergyOverEfficiency;
         }
     }
+    // Operating points, for a map of η: each cutting sample's, if its point has enough samples.
+    let mut points: Vec<OperatingPoint> = Vec::new();
+    let mut point_of: Vec<Option<usize>> = vec![None; log.len()];
+    if let CutUnknowns::EfficiencyMap { .. } = unknowns {
+        let (found, of) = operating_points(
+            &model.speed,
+            &log.rotary_speed,
+            &cutting,
+            options.segmenter.operating_point_tolerance,
+        );
+        let mut index = vec![None; found.len()];
+        let (mut few, mut few_samples) = (0, 0);
+        for (j, o) in found.iter().enumerate() {
+            if o.samples >= options.min_point_samples {
+                index[j] = Some(points.len());
+                points.push(*o);
+            } else {
+                few += 1;
+                few_samples += o.samples;
+            }
+        }
+        if few > 0 {
+            warnings.push(format!(
+                "{few_samples} cutting samples at {few} operating point(s) with fewer than {} samples each are not fitted",
+                options.min_point_samples
+            ));
+        }
+        for (&i, &j) in cutting.iter().zip(&of) {
+            point_of[i] = index[j];
+        }
+        if points.is_empty() {
+            return Err(CalibrationError::TooFewSamples {
+                samples: cutting.len(),
+                parameters: 2,
+            });
+        }
+    }
     let eta_ref = input.efficiency;
     let (mode, p0): (Mode, Vec<f64>) = match unknowns {
         CutUnknowns::SpecificEnergyAndEfficiency => (
@@ -797,14 +890,41 @@ pub fn calibrate(
                 vec![mu_beta, (specific_energy / q).clamp(1e-3, 1.0)],
             )
         }
+        CutUnknowns::EfficiencyMap { specific_energy } => {
+            // Each point's start: SE over its samples' mean apparent SE/η.
+            let start = |j: usize| {
+                let q: Vec<f64> = cutting
+                    .iter()
+                    .zip(&apparent)
+                    .filter(|(i, _)| point_of[**i] == Some(j))
+                    .map(|(_, a)| a.1)
+                    .collect();
+                (specific_energy * q.len() as f64 / q.iter().sum::<f64>()).clamp(1e-3, 1.0)
+            };
+            (
+                Mode::PointEfficiencies(specific_energy),
+                std::iter::once(mu_beta)
+                    .chain((0..points.len()).map(start))
+                    .collect(),
+            )
+        }
     };
     model.mode = mode;
-    if matches!(mode, Mode::Efficiency(_)) {
-        for l in model.layer.iter_mut() {
-            *l = 0;
+    match mode {
+        Mode::Efficiency(_) => model.group.fill(0),
+        Mode::PointEfficiencies(_) => {
+            for (g, p) in model.group.iter_mut().zip(&point_of) {
+                *g = p.unwrap_or(0);
+            }
         }
+        _ => {}
     }
     model.rows = rows_of(&|k| k == SampleKind::Cutting || k.friction_only());
+    if matches!(mode, Mode::PointEfficiencies(_)) {
+        model
+            .rows
+            .retain(|r| seg.kinds[r.sample] != SampleKind::Cutting || point_of[r.sample].is_some());
+    }
     let n_par = p0.len();
     if model.rows.len() <= n_par + 1 || cutting.is_empty() {
         return Err(CalibrationError::TooFewSamples {
@@ -845,6 +965,7 @@ pub fn calibrate(
         (_, Mode::Both) => ParameterKind::SpecificEnergy { layer: i - 1 },
         (_, Mode::Energy(_)) => ParameterKind::SpecificEnergy { layer: i - 1 },
         (_, Mode::Efficiency(_)) => ParameterKind::Efficiency,
+        (_, Mode::PointEfficiencies(_)) => ParameterKind::PointEfficiency { point: i - 1 },
         _ => ParameterKind::SpecificEnergyOverEfficiency { layer: i - 1 },
     };
     let parameters: Vec<Parameter> = (0..n_par)
@@ -897,10 +1018,11 @@ pub fn calibrate(
     };
     let sigma = m.sigma;
     drop(m);
-    Ok(Calibration {
+    let mut calibration = Calibration {
         parameters,
         segmentation: seg,
         layers,
+        operating_points: points,
         residuals,
         torque_noise: sigma.0,
         force_noise: sigma.1,
@@ -910,7 +1032,14 @@ pub fn calibrate(
         correlation,
         confounded,
         warnings,
-    })
+    };
+    if let Some(Err(e)) = calibration.efficiency_map() {
+        calibration.warnings.push(format!(
+            "η_tool is fitted at each of the {} operating points, but no map η(v, ω) through them: {e}",
+            calibration.operating_points.len()
+        ));
+    }
+    Ok(calibration)
 }
 
 /// A parameter's 95 % interval from a residual bootstrap.

@@ -34,6 +34,14 @@
 //! η also sets the wearflat contact, so they separate, but weakly (the correlation is reported). Any other pair of
 //! parameters whose estimates correlate beyond 0.99 is warned of too.
 //!
+//! **The tool's efficiency map** ([`CutUnknowns::EfficiencyMap`]): with SE given (one soil),
+//! the cutting samples are grouped by operating point ([`operating_points`]: advance and rotary
+//! speed within a band of the point's first sample, the set points a rig cuts at) and one η_tool
+//! fitted per point, as the paper's map came from measured points (section 2.6); the map
+//! `η(v, ω)` through them is [`crate::cutting::EfficiencyMap`]'s logistic quadratic. A change of
+//! the cut's `q` along the bore is read as η's, not as a layer's; the map's own interval (the
+//! points' propagated through its fit) is left out.
+//!
 //! **Layers** ([`layers`]): the apparent `q` of each cutting sample (its torque less the fitted
 //! wall torque, closed form since torque & drag is linear in the tool torque; under the bit–rock
 //! law the rotary's share alone, a proxy) against the tool position, split by binary segmentation (the exact least-squares two-segment split of each
@@ -66,7 +74,7 @@ pub use fit::{
     FitOptions, Parameter, ParameterKind, Residual, bootstrap, calibrate,
 };
 pub use layers::{ChangePoints, Layer, find_layers};
-pub use segment::{SampleKind, Segmentation, Segmenter, segment};
+pub use segment::{OperatingPoint, SampleKind, Segmentation, Segmenter, operating_points, segment};
 
 /// A drive log in SI, one entry per sample in each channel, in time order. A value that was not
 /// measured (a LAS NULL, an empty cell) is NaN; a sample whose needed channel is NaN is not fitted.

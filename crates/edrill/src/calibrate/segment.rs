@@ -7,8 +7,9 @@
 //! nearer the rig for a ream (pulled, `s` falls). The pass is the direction of the tool's net
 //! travel over the log. A string turning slower than `min_off_bottom_speed` in place is still
 //! (a joint made up or broken out in the vise). The pump's steady states are the runs where flow
-//! and pressure stay within a band. Left out: any use of the loads themselves
-//! (a stroke that stalls in place is "off-bottom" here).
+//! and pressure stay within a band. The operating points are the set points (advance speed,
+//! rotary speed) the cutting samples cluster at ([`operating_points`]). Left out: any use of the
+//! loads themselves (a stroke that stalls in place is "off-bottom" here).
 
 use super::DriveLog;
 
@@ -55,11 +56,14 @@ pub struct Segmenter {
     pub steady_tolerance: f64,
     /// Fewest samples of a pump steady state.
     pub min_steady_samples: usize,
+    /// Relative band within which a cutting sample's advance speed and rotary speed each lie of
+    /// its operating point's first sample.
+    pub operating_point_tolerance: f64,
 }
 
 impl Default for Segmenter {
     /// 0.1 rad/s (about 1 rpm), off bottom 2 rad/s (about 19 rpm), 0.1 mm/s (0.006 m/min), 1 mm;
-    /// the pump steady within 2 % over at least 3 samples.
+    /// the pump steady within 2 % over at least 3 samples, an operating point within 5 %.
     fn default() -> Self {
         Self {
             min_rotary_speed: 0.1,
@@ -68,6 +72,7 @@ impl Default for Segmenter {
             new_ground: 1e-3,
             steady_tolerance: 0.02,
             min_steady_samples: 3,
+            operating_point_tolerance: 0.05,
         }
     }
 }
@@ -193,4 +198,55 @@ fn steady_runs(flow: &[f64], pressure: &[f64], how: &Segmenter) -> Vec<(usize, u
         i = j;
     }
     out
+}
+
+/// A set point the rig cut at: the mean advance speed and rotary speed of its cutting samples.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct OperatingPoint {
+    /// Mean advance speed (its magnitude), m/s.
+    pub advance: f64,
+    /// Mean rotary speed, rad/s.
+    pub rotary_speed: f64,
+    /// Its cutting samples.
+    pub samples: usize,
+}
+
+/// The operating points of the samples `cutting` (indices into `speed`, the axial speed, and
+/// `rotary`, the rotary speed), in order of first appearance: each sample joins the first point
+/// whose first sample's `|v|` and `ω` it lies within `tolerance` (relative) of, or starts one.
+/// Returns the points and, for each of `cutting`, its point.
+pub fn operating_points(
+    speed: &[f64],
+    rotary: &[f64],
+    cutting: &[usize],
+    tolerance: f64,
+) -> (Vec<OperatingPoint>, Vec<usize>) {
+    let within = |a: f64, b: f64| (a - b).abs() <= tolerance * b.abs();
+    let mut seeds: Vec<(f64, f64)> = Vec::new();
+    let mut sums: Vec<(f64, f64, usize)> = Vec::new();
+    let mut of = Vec::with_capacity(cutting.len());
+    for &i in cutting {
+        let (v, w) = (speed[i].abs(), rotary[i]);
+        let k = seeds
+            .iter()
+            .position(|&(v0, w0)| within(v, v0) && within(w, w0))
+            .unwrap_or_else(|| {
+                seeds.push((v, w));
+                sums.push((0.0, 0.0, 0));
+                seeds.len() - 1
+            });
+        sums[k].0 += v;
+        sums[k].1 += w;
+        sums[k].2 += 1;
+        of.push(k);
+    }
+    let points = sums
+        .iter()
+        .map(|&(v, w, n)| OperatingPoint {
+            advance: v / n as f64,
+            rotary_speed: w / n as f64,
+            samples: n,
+        })
+        .collect();
+    (points, of)
 }

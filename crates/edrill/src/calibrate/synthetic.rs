@@ -89,6 +89,23 @@ pub fn ream_plan(length: f64, rod: f64, sample: f64, advance: f64, omega: f64) -
     out
 }
 
+/// `plan` with the cutting steps of its `r`-th stroke at `points[r mod n]`'s advance speed (m/s,
+/// its sign kept) and rotary speed (rad/s), their durations changed to keep their lengths.
+pub fn at_operating_points(plan: &mut [Step], points: &[(f64, f64)]) {
+    let mut stroke = 0;
+    let mut was_cut = false;
+    for st in plan.iter_mut() {
+        if st.cut {
+            stroke += usize::from(!was_cut);
+            let (v, omega) = points[(stroke - 1) % points.len()];
+            st.dt *= st.v.abs() / v;
+            st.v = v.copysign(st.v);
+            st.omega = omega;
+        }
+        was_cut = st.cut;
+    }
+}
+
 /// The models and the truth a log is simulated with (SI).
 #[derive(Clone, Copy)]
 pub struct Truth<'a> {
@@ -102,8 +119,8 @@ pub struct Truth<'a> {
     pub thrust: f64,
     /// The wall friction `μ·β`.
     pub mu_beta: f64,
-    /// `SE/η` at a measured length, Pa.
-    pub quotient: &'a dyn Fn(f64) -> f64,
+    /// `SE/η` at a cutting step (its position and speeds), Pa.
+    pub quotient: &'a dyn Fn(&Step) -> f64,
 }
 
 fn gauss(rng: &mut ChaCha8Rng) -> f64 {
@@ -126,7 +143,7 @@ pub fn simulate(plan: &[Step], truth: &Truth, noise: (f64, f64), seed: u64) -> D
     };
     for st in plan {
         let (force, torque) = if st.cut {
-            let q = (truth.quotient)(st.s);
+            let q = (truth.quotient)(st);
             let force = if st.v > 0.0 {
                 truth.thrust
             } else {

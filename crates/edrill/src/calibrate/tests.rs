@@ -5,6 +5,7 @@
 use super::synthetic::Step;
 use super::*;
 use crate::bore::{BorePath, Section};
+use crate::cutting::{EfficiencyMap, EfficiencyPoint};
 use crate::friction::{Model as FrictionModel, StringFriction, StringGeometry};
 use crate::units::rpm;
 use rand::{Rng, SeedableRng};
@@ -77,7 +78,7 @@ fn simulate(plan: &[Step], truth: &Truth, noise: (f64, f64), seed: u64) -> Drive
             face: FACE,
             thrust: THRUST,
             mu_beta: truth.mu_beta,
-            quotient: truth.quotient,
+            quotient: &|st: &Step| (truth.quotient)(st.s),
         },
         noise,
         seed,
@@ -363,6 +364,209 @@ fn eta_is_fitted_where_se_is_given() {
     let p = c.parameter(ParameterKind::Efficiency).unwrap();
     assert!(p.covers(0.35), "{p:?}");
     assert!(c.confounded.is_empty());
+}
+
+/// A ream whose rod `r` is cut at `points[r mod n]`'s advance and rotary speed, and its truth
+/// `SE/η` at each position for a soil of `SE`.
+fn map_plan(points: &[EfficiencyPoint]) -> (Vec<Step>, impl Fn(f64) -> f64 + '_) {
+    let mut plan = ream_plan(LENGTH);
+    let speeds: Vec<(f64, f64)> = points.iter().map(|p| (p.advance, p.rotary_speed)).collect();
+    synthetic::at_operating_points(&mut plan, &speeds);
+    let quotient = move |s: f64| {
+        let r = ((LENGTH - s) / ROD + 1e-6).floor() as usize;
+        MAP_SE / points[r % points.len()].efficiency
+    };
+    (plan, quotient)
+}
+
+const MAP_SE: f64 = 2.0e7;
+
+#[test]
+fn an_efficiency_map_is_fitted_through_the_eta_of_each_operating_point() {
+    // The illustrative map's eight (v, ω, η) as the ream's set points, SE given, no noise: each
+    // point found with its set speeds (1e-9), its η to 1e-6 (the fit's tolerance), the map
+    // through them equal to the map through the truth at every point and between (1e-5).
+    let truth = crate::cutting::efficiency_map::illustrative_points();
+    let (plan, quotient) = map_plan(&truth);
+    let log = simulate(
+        &plan,
+        &Truth {
+            mu_beta: 0.25,
+            quotient: &quotient,
+        },
+        (0.0, 0.0),
+        1,
+    );
+    let g = geometry();
+    let options = FitOptions {
+        noise: Some((1.0, 1.0)),
+        ..FitOptions::default()
+    };
+    let unknowns = CutUnknowns::EfficiencyMap {
+        specific_energy: MAP_SE,
+    };
+    let c = calibrate(&log, &input(&g, unknowns), &options).unwrap();
+    assert_eq!(
+        c.operating_points.len(),
+        truth.len(),
+        "{:?}",
+        c.operating_points
+    );
+    assert_eq!(c.parameters.len(), 1 + truth.len());
+    // One soil: the change of q between the points is η's, not a layer's.
+    assert_eq!(c.layers.layers.len(), 1, "{:?}", c.layers);
+    for (k, (o, t)) in c.operating_points.iter().zip(&truth).enumerate() {
+        approx::assert_relative_eq!(o.advance, t.advance, max_relative = 1e-9);
+        approx::assert_relative_eq!(o.rotary_speed, t.rotary_speed, max_relative = 1e-9);
+        let p = c
+            .parameter(ParameterKind::PointEfficiency { point: k })
+            .unwrap();
+        approx::assert_relative_eq!(p.value, t.efficiency, max_relative = 1e-6);
+    }
+    let fitted = c.efficiency_map().unwrap().unwrap();
+    let exact = EfficiencyMap::fit(&truth).unwrap();
+    for v in [0.2, 0.35, 0.5, 0.8] {
+        for w in [40.0, 70.0, 100.0, 120.0] {
+            let (v, w) = (v / 60.0, rpm(w));
+            approx::assert_relative_eq!(
+                fitted.efficiency(v, w),
+                exact.efficiency(v, w),
+                max_relative = 1e-5
+            );
+        }
+    }
+    assert!(c.warnings.is_empty(), "{:?}", c.warnings);
+}
+
+#[test]
+fn each_operating_points_eta_interval_covers_the_truth_in_88_to_99_percent_of_100_seeds() {
+    // As the layers' coverage test: σ 40 N·m and 400 N, estimated; μ·β and each point's η.
+    let truth = crate::cutting::efficiency_map::illustrative_points();
+    let (plan, quotient) = map_plan(&truth);
+    let g = geometry();
+    let unknowns = CutUnknowns::EfficiencyMap {
+        specific_energy: MAP_SE,
+    };
+    let values: Vec<f64> = std::iter::once(0.25)
+        .chain(truth.iter().map(|t| t.efficiency))
+        .collect();
+    let mut hits = vec![0usize; values.len()];
+    let seeds = std::env::var("SEEDS").map_or(100, |v| v.parse().unwrap());
+    for seed in 0..seeds {
+        let log = simulate(
+            &plan,
+            &Truth {
+                mu_beta: 0.25,
+                quotient: &quotient,
+            },
+            NOISE,
+            seed,
+        );
+        let c = calibrate(&log, &input(&g, unknowns), &FitOptions::default()).unwrap();
+        assert_eq!(c.parameters.len(), values.len(), "seed {seed}");
+        for (k, p) in c.parameters.iter().enumerate() {
+            hits[k] += usize::from(p.covers(values[k]));
+        }
+    }
+    eprintln!("coverage over {seeds} seeds (μ·β, η per point): {hits:?}");
+    for (k, h) in hits.iter().enumerate() {
+        let share = *h as f64 / seeds as f64;
+        assert!(
+            (0.88..=0.99).contains(&share),
+            "parameter {k}: {h} of {seeds}"
+        );
+    }
+}
+
+#[test]
+fn too_few_operating_points_give_eta_at_each_and_no_map_with_a_warning() {
+    // Four set points: η at each (within 1e-6, no noise), no map, said. Seven set points with
+    // the last's 24 samples below the 30 asked: it is left out, said, and the map goes through
+    // the other six (1e-5).
+    let truth: Vec<EfficiencyPoint> = crate::cutting::efficiency_map::illustrative_points()
+        .into_iter()
+        .take(4)
+        .collect();
+    let (plan, quotient) = map_plan(&truth);
+    let log = simulate(
+        &plan,
+        &Truth {
+            mu_beta: 0.25,
+            quotient: &quotient,
+        },
+        (0.0, 0.0),
+        1,
+    );
+    let g = geometry();
+    let unknowns = CutUnknowns::EfficiencyMap {
+        specific_energy: MAP_SE,
+    };
+    let options = FitOptions {
+        noise: Some((1.0, 1.0)),
+        ..FitOptions::default()
+    };
+    let c = calibrate(&log, &input(&g, unknowns), &options).unwrap();
+    assert_eq!(c.operating_points.len(), 4);
+    for (k, t) in truth.iter().enumerate() {
+        let p = c
+            .parameter(ParameterKind::PointEfficiency { point: k })
+            .unwrap();
+        approx::assert_relative_eq!(p.value, t.efficiency, max_relative = 1e-6);
+    }
+    assert!(matches!(
+        c.efficiency_map(),
+        Some(Err(crate::cutting::MapError::TooFewPoints {
+            got: 4,
+            need: 6
+        }))
+    ));
+    assert!(
+        c.warnings
+            .iter()
+            .any(|w| w.contains("4 operating points") && w.contains("at least 6 points")),
+        "{:?}",
+        c.warnings
+    );
+    // Each point has 5 rods of 12 samples: asking for 61 leaves all out.
+    let strict = FitOptions {
+        min_point_samples: 61,
+        ..options.clone()
+    };
+    let e = calibrate(&log, &input(&g, unknowns), &strict).unwrap_err();
+    assert!(matches!(e, CalibrationError::TooFewSamples { .. }), "{e}");
+    let all = crate::cutting::efficiency_map::illustrative_points();
+    // Six not on one conic (the first six lie on two lines), then the one left out.
+    let seven: Vec<EfficiencyPoint> = [0, 1, 3, 4, 6, 7, 2].iter().map(|&i| all[i]).collect();
+    let (plan, quotient) = map_plan(&seven);
+    let log = simulate(
+        &plan,
+        &Truth {
+            mu_beta: 0.25,
+            quotient: &quotient,
+        },
+        (0.0, 0.0),
+        1,
+    );
+    let options = FitOptions {
+        min_point_samples: 30,
+        ..options
+    };
+    let c = calibrate(&log, &input(&g, unknowns), &options).unwrap();
+    assert_eq!(c.operating_points.len(), 6);
+    assert_eq!(
+        c.warnings,
+        vec![
+            "24 cutting samples at 1 operating point(s) with fewer than 30 samples each are not fitted"
+        ]
+    );
+    let map = c.efficiency_map().unwrap().unwrap();
+    for t in &seven[..6] {
+        approx::assert_relative_eq!(
+            map.efficiency(t.advance, t.rotary_speed),
+            t.efficiency,
+            max_relative = 1e-5
+        );
+    }
 }
 
 #[test]
