@@ -69,6 +69,23 @@ fn gauss(rng: &mut ChaCha8Rng) -> f64 {
 }
 
 fn simulate(plan: &[Step], truth: &Truth, noise: (f64, f64), seed: u64) -> DriveLog {
+    simulate_steps(
+        plan,
+        truth.mu_beta,
+        &|st| (truth.quotient)(st.s),
+        noise,
+        seed,
+    )
+}
+
+/// [`simulate`] with `SE/η` at each cutting step.
+fn simulate_steps(
+    plan: &[Step],
+    mu_beta: f64,
+    quotient: &dyn Fn(&Step) -> f64,
+    noise: (f64, f64),
+    seed: u64,
+) -> DriveLog {
     let g = geometry();
     synthetic::simulate(
         plan,
@@ -77,8 +94,8 @@ fn simulate(plan: &[Step], truth: &Truth, noise: (f64, f64), seed: u64) -> Drive
             string: string(0.0),
             face: FACE,
             thrust: THRUST,
-            mu_beta: truth.mu_beta,
-            quotient: &|st: &Step| (truth.quotient)(st.s),
+            mu_beta,
+            quotient,
         },
         noise,
         seed,
@@ -366,17 +383,20 @@ fn eta_is_fitted_where_se_is_given() {
     assert!(c.confounded.is_empty());
 }
 
-/// A ream whose rod `r` is cut at `points[r mod n]`'s advance and rotary speed, and its truth
-/// `SE/η` at each position for a soil of `SE`.
-fn map_plan(points: &[EfficiencyPoint]) -> (Vec<Step>, impl Fn(f64) -> f64 + '_) {
+/// The log of a ream (μ·β 0.25, SE [`MAP_SE`]) whose stroke `r` is cut at `points[r mod n]`'s
+/// speeds with its η there.
+fn map_log(points: &[EfficiencyPoint], noise: (f64, f64), seed: u64) -> DriveLog {
     let mut plan = ream_plan(LENGTH);
     let speeds: Vec<(f64, f64)> = points.iter().map(|p| (p.advance, p.rotary_speed)).collect();
     synthetic::at_operating_points(&mut plan, &speeds);
-    let quotient = move |s: f64| {
-        let r = ((LENGTH - s) / ROD + 1e-6).floor() as usize;
-        MAP_SE / points[r % points.len()].efficiency
+    let quotient = |st: &Step| {
+        let p = points
+            .iter()
+            .find(|p| p.advance == st.v.abs() && p.rotary_speed == st.omega)
+            .expect("each cutting step at a point");
+        MAP_SE / p.efficiency
     };
-    (plan, quotient)
+    simulate_steps(&plan, 0.25, &quotient, noise, seed)
 }
 
 const MAP_SE: f64 = 2.0e7;
@@ -387,16 +407,7 @@ fn an_efficiency_map_is_fitted_through_the_eta_of_each_operating_point() {
     // point found with its set speeds (1e-9), its η to 1e-6 (the fit's tolerance), the map
     // through them equal to the map through the truth at every point and between (1e-5).
     let truth = crate::cutting::efficiency_map::illustrative_points();
-    let (plan, quotient) = map_plan(&truth);
-    let log = simulate(
-        &plan,
-        &Truth {
-            mu_beta: 0.25,
-            quotient: &quotient,
-        },
-        (0.0, 0.0),
-        1,
-    );
+    let log = map_log(&truth, (0.0, 0.0), 1);
     let g = geometry();
     let options = FitOptions {
         noise: Some((1.0, 1.0)),
@@ -442,7 +453,6 @@ fn an_efficiency_map_is_fitted_through_the_eta_of_each_operating_point() {
 fn each_operating_points_eta_interval_covers_the_truth_in_88_to_99_percent_of_100_seeds() {
     // As the layers' coverage test: σ 40 N·m and 400 N, estimated; μ·β and each point's η.
     let truth = crate::cutting::efficiency_map::illustrative_points();
-    let (plan, quotient) = map_plan(&truth);
     let g = geometry();
     let unknowns = CutUnknowns::EfficiencyMap {
         specific_energy: MAP_SE,
@@ -453,15 +463,7 @@ fn each_operating_points_eta_interval_covers_the_truth_in_88_to_99_percent_of_10
     let mut hits = vec![0usize; values.len()];
     let seeds = std::env::var("SEEDS").map_or(100, |v| v.parse().unwrap());
     for seed in 0..seeds {
-        let log = simulate(
-            &plan,
-            &Truth {
-                mu_beta: 0.25,
-                quotient: &quotient,
-            },
-            NOISE,
-            seed,
-        );
+        let log = map_log(&truth, NOISE, seed);
         let c = calibrate(&log, &input(&g, unknowns), &FitOptions::default()).unwrap();
         assert_eq!(c.parameters.len(), values.len(), "seed {seed}");
         for (k, p) in c.parameters.iter().enumerate() {
@@ -487,16 +489,7 @@ fn too_few_operating_points_give_eta_at_each_and_no_map_with_a_warning() {
         .into_iter()
         .take(4)
         .collect();
-    let (plan, quotient) = map_plan(&truth);
-    let log = simulate(
-        &plan,
-        &Truth {
-            mu_beta: 0.25,
-            quotient: &quotient,
-        },
-        (0.0, 0.0),
-        1,
-    );
+    let log = map_log(&truth, (0.0, 0.0), 1);
     let g = geometry();
     let unknowns = CutUnknowns::EfficiencyMap {
         specific_energy: MAP_SE,
@@ -537,16 +530,7 @@ fn too_few_operating_points_give_eta_at_each_and_no_map_with_a_warning() {
     let all = crate::cutting::efficiency_map::illustrative_points();
     // Six not on one conic (the first six lie on two lines), then the one left out.
     let seven: Vec<EfficiencyPoint> = [0, 1, 3, 4, 6, 7, 2].iter().map(|&i| all[i]).collect();
-    let (plan, quotient) = map_plan(&seven);
-    let log = simulate(
-        &plan,
-        &Truth {
-            mu_beta: 0.25,
-            quotient: &quotient,
-        },
-        (0.0, 0.0),
-        1,
-    );
+    let log = map_log(&seven, (0.0, 0.0), 1);
     let options = FitOptions {
         min_point_samples: 30,
         ..options
