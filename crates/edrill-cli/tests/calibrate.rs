@@ -53,10 +53,12 @@ fn run_outs_power_csv_reads_as_a_log_equal_to_the_jobs_samples() {
     let e = edrill_scenario::example(edrill_scenario::DEFAULT_EXAMPLE).unwrap();
     let s = edrill_scenario::parse_str(e.name, e.text, None).unwrap();
     let mut pack = s.battery().unwrap();
-    let r = s.job().unwrap().simulate(Some(&mut pack)).unwrap();
+    let job = s.job().unwrap();
+    let r = job.simulate(Some(&mut pack)).unwrap();
     assert_eq!(log.len(), r.samples.len());
     let close = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs());
     for (i, p) in r.samples.iter().enumerate() {
+        let electrical = p.power.drive_inputs(&job.rig);
         assert_eq!(log.time[i], p.t, "t at {i}");
         assert_eq!(log.tool_position[i], p.tool_position);
         assert_eq!(log.rig_torque[i], p.rig_torque);
@@ -78,17 +80,17 @@ fn run_outs_power_csv_reads_as_a_log_equal_to_the_jobs_samples() {
             (
                 "rotary_power",
                 log.rotary_power.as_ref().unwrap()[i],
-                p.power.rotary,
+                electrical.rotary,
             ),
             (
                 "mast_power",
                 log.mast_power.as_ref().unwrap()[i],
-                p.power.mast,
+                electrical.mast,
             ),
             (
                 "pump_power",
                 log.pump_power.as_ref().unwrap()[i],
-                p.power.pump,
+                electrical.pump,
             ),
         ] {
             assert!(
@@ -158,6 +160,30 @@ fn the_jobs_own_ream_is_calibrated_back_to_its_scenario() {
     assert_eq!(v["layers"].as_array().unwrap().len(), 1, "{}", v["layers"]);
     assert_eq!(v["strokes"], 67);
     assert_eq!(v["rod_connections"], 66);
+    // The pump law (20 bar + 0.1 bar/m) within 0.5 % (the same half-rod-step offset: 0.1 bar/m
+    // over 0.75 m is 0.4 % of the base), and each drive's efficiency η_gb·η_m (the pump's with
+    // η_pump 0.85) to 1e-9: the job draws exactly output/η.
+    let named = |name: &str| {
+        p.iter()
+            .find(|r| r["name"] == name)
+            .unwrap_or_else(|| panic!("{name} in {p:?}"))["value"]
+            .as_f64()
+            .unwrap()
+    };
+    for (name, truth, tolerance) in [
+        ("base_pressure", 20e5, 5e-3),
+        ("pressure_per_metre", 0.1e5, 5e-3),
+        ("rotary_efficiency", 0.95 * 0.93, 1e-9),
+        ("mast_efficiency", 0.92 * 0.93, 1e-9),
+        ("pump_set_efficiency", 0.85 * 0.97 * 0.93, 1e-9),
+    ] {
+        let fitted = named(name);
+        assert!(
+            (fitted / truth - 1.0).abs() < tolerance,
+            "{name}: {fitted} against {truth}"
+        );
+    }
+    assert!(!v["pressure_residuals"].as_array().unwrap().is_empty());
     // The calibrated scenario holds the fitted values and validates.
     let written = edrill_scenario::load(&d.join("calibrated.toml")).unwrap();
     let mb = written.string.friction_factor() * written.string.lubrication_factor();
@@ -167,12 +193,138 @@ fn the_jobs_own_ream_is_calibrated_back_to_its_scenario() {
         (se_written / se - 1.0).abs() < 1e-5,
         "{se_written} against {se}"
     );
+    match written.rig.pressure {
+        edrill::hydraulics::PressureModel::Linear { base_pressure, .. } => {
+            assert!((base_pressure / named("base_pressure") - 1.0).abs() < 1e-6)
+        }
+        other => panic!("{other:?}"),
+    }
     let svg = std::fs::read_to_string(svg).unwrap();
     assert!(
-        svg.contains("<svg") && svg.contains("rig torque"),
+        svg.contains("<svg") && svg.contains("rig torque") && svg.contains("pump pressure"),
         "the SVG has its panels"
     );
 }
+
+#[test]
+fn a_log_cut_at_eight_operating_points_gives_the_tools_efficiency_map() {
+    // A ream over the paper scenario's bore simulated by edrill's models without noise, stroke
+    // r at the illustrative map's point r mod 8 and η there from that map, SE the scenario's:
+    // each point's η in the JSON within 1e-6, the summary lists the points and the map, and the
+    // written scenario's map is the truth's (1e-5, the written digits).
+    use edrill::calibrate::synthetic;
+    use edrill::cutting::EfficiencyMap;
+    let d = dir("map");
+    let scenario = paper_scenario(&d);
+    let s = edrill_scenario::load(&scenario).unwrap();
+    let power = s.power.as_ref().unwrap();
+    let stations = s.bore.path.stations(s.bore.step, f64::INFINITY).unwrap();
+    let geometry = edrill::friction::StringGeometry::from_stations(&stations);
+    let points = edrill::cutting::efficiency_map::illustrative_points();
+    let truth = EfficiencyMap::fit(&points).unwrap();
+    let speeds: Vec<(f64, f64)> = points.iter().map(|p| (p.advance, p.rotary_speed)).collect();
+    let mut plan = synthetic::ream_plan(geometry.length(), 3.0, 0.5, 0.35 / 60.0, 8.0);
+    synthetic::at_operating_points(&mut plan, &speeds);
+    let se = power.soil.specific_energy;
+    let quotient = |st: &synthetic::Step| se / truth.efficiency(st.v, st.omega);
+    let log = synthetic::simulate(
+        &plan,
+        &synthetic::Truth {
+            geometry: &geometry,
+            string: s.string.friction(),
+            face: power.tool.face,
+            thrust: 20e3,
+            mu_beta: 0.15,
+            quotient: &quotient,
+        },
+        (0.0, 0.0),
+        0,
+    );
+    let mut csv = String::from(
+        "t_s,tool_position_m,rotary_speed_rpm,rig_torque_nm,rig_force_kn,axial_speed_m_per_min\n",
+    );
+    for (i, v) in log.axial_speed.as_ref().unwrap().iter().enumerate() {
+        csv.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            log.time[i],
+            log.tool_position[i],
+            log.rotary_speed[i] * 60.0 / std::f64::consts::TAU,
+            log.rig_torque[i],
+            log.rig_force[i] / 1e3,
+            v * 60.0
+        ));
+    }
+    let path = d.join("map-log.csv");
+    std::fs::write(&path, csv).unwrap();
+    let written = d.join("mapped.toml");
+    let args = [
+        "calibrate",
+        path.to_str().unwrap(),
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--fit",
+        "eta-map",
+        "--thrust",
+        "20 kN",
+        "--write-scenario",
+        written.to_str().unwrap(),
+    ];
+    let v = json(&[&args[..], &["--json"]].concat());
+    let fitted = v["operating_points"].as_array().unwrap();
+    assert_eq!(fitted.len(), 8, "{}", v["operating_points"]);
+    let p = v["parameters"].as_array().unwrap();
+    for (k, o) in fitted.iter().enumerate() {
+        let row = p
+            .iter()
+            .find(|r| r["name"] == format!("tool_efficiency[{k}]"))
+            .unwrap();
+        let (adv, w) = (
+            o["advance"].as_f64().unwrap(),
+            o["rotary_speed"].as_f64().unwrap(),
+        );
+        let eta = row["value"].as_f64().unwrap();
+        let want = truth.efficiency(adv, w);
+        assert!(
+            (eta / want - 1.0).abs() < 1e-6,
+            "point {k}: {eta} against {want}"
+        );
+    }
+    assert!(v["efficiency_map"]["rms_residual"].as_f64().unwrap() < 1e-6);
+    let out = edrill(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        summary.contains("operating point 7: 0.800 m/min, 100.0 rpm")
+            && summary.contains("efficiency map η(v, ω) through the 8 points"),
+        "{summary}"
+    );
+    let written = edrill_scenario::load(&written).unwrap();
+    let Some(edrill::cutting::ToolEfficiency::Map(map)) =
+        written.power.as_ref().map(|p| p.tool.efficiency.clone())
+    else {
+        panic!("no map written")
+    };
+    for p in &points {
+        let (a, b) = (
+            map.efficiency(p.advance, p.rotary_speed),
+            truth.efficiency(p.advance, p.rotary_speed),
+        );
+        assert!((a / b - 1.0).abs() < 1e-5, "{p:?}: {a} against {b}");
+    }
+}
+
+/// The pump law's and the drives' parameters, fitted besides the cut's.
+const DRIVES: [&str; 5] = [
+    "base_pressure",
+    "pressure_per_metre",
+    "rotary_efficiency",
+    "mast_efficiency",
+    "pump_set_efficiency",
+];
 
 #[test]
 fn se_and_eta_together_are_reported_as_confounded() {
@@ -204,7 +356,7 @@ fn se_and_eta_together_are_reported_as_confounded() {
         "20",
         "--json",
     ]);
-    // The bootstrap's interval beside the covariance's, around the estimate.
+    // The bootstrap's interval beside the covariance's, around the estimate, for every parameter.
     for p in v["parameters"].as_array().unwrap() {
         let (lo, hi) = (
             p["bootstrap_low_95"].as_f64().unwrap(),
@@ -223,6 +375,7 @@ fn se_and_eta_together_are_reported_as_confounded() {
         .unwrap()
         .iter()
         .map(|p| p["name"].as_str().unwrap())
+        .filter(|n| !DRIVES.contains(n))
         .collect();
     assert!(
         names
@@ -381,6 +534,43 @@ fn processes_saving_at_once_into_one_library_lose_nothing() {
         s.soil.as_ref().unwrap().specific_energy,
         p[1]["value"].as_f64().unwrap()
     );
+    // It takes the kept pump law and drive efficiencies when asked: the same values, the
+    // efficiencies as motor efficiencies over the scenario's gearboxes (and pump), 1e-12.
+    let named = |name: &str| {
+        p.iter()
+            .find(|r| r["name"] == name)
+            .unwrap_or_else(|| panic!("{name}"))["value"]
+            .as_f64()
+            .unwrap()
+    };
+    let rig_text = text.clone() + "take = [\"pump\", \"drives\"]\n";
+    std::fs::write(&calibrated, &rig_text).unwrap();
+    let s = edrill_scenario::load(&calibrated).unwrap();
+    let original = edrill_scenario::load(&scenario).unwrap();
+    assert_eq!(
+        s.string.friction_factor(),
+        original.string.friction_factor()
+    );
+    match s.rig.pressure {
+        edrill::hydraulics::PressureModel::Linear {
+            base_pressure,
+            loss_per_metre,
+        } => {
+            assert!((base_pressure / named("base_pressure") - 1.0).abs() < 1e-12);
+            assert!((loss_per_metre / named("pressure_per_metre") - 1.0).abs() < 1e-12);
+        }
+        other => panic!("{other:?}"),
+    }
+    let rig = &s.rig.rig;
+    let eta = |d: &edrill::rig::Drive| d.gearbox.efficiency * d.motor_efficiency;
+    assert!((eta(&rig.rotary) / named("rotary_efficiency") - 1.0).abs() < 1e-12);
+    assert!((eta(&rig.mast) / named("mast_efficiency") - 1.0).abs() < 1e-12);
+    let pump_set = rig.pump.efficiency * eta(&rig.pump_drive);
+    assert!((pump_set / named("pump_set_efficiency") - 1.0).abs() < 1e-12);
+    std::fs::write(&calibrated, rig_text.replace("\"drives\"", "\"wheels\"")).unwrap();
+    let e = edrill_scenario::load(&calibrated).unwrap_err();
+    assert_eq!(e.field, "calibration.take", "{e}");
+    assert!(e.message.contains("unknown \"wheels\""), "{e}");
     std::fs::write(&calibrated, text.replace("ream-3", "ream-9")).unwrap();
     let e = edrill_scenario::load(&calibrated).unwrap_err();
     assert_eq!(e.field, "calibration.name", "{e}");

@@ -1,13 +1,16 @@
-//! `edrill calibrate LOG --scenario FILE`: the soil's SE per layer and the wall friction μ·β
-//! fitted to a drive log through the scenario's models, with 95 % intervals.
+//! `edrill calibrate LOG --scenario FILE`: the soil's SE per layer, the wall friction μ·β, the
+//! pump law and the drive efficiencies fitted to a drive log through the scenario's models, with
+//! 95 % intervals.
 
 use crate::output::{print_json, write_file};
-use crate::plot::{Drawing, Figure, Panel, Series};
+use crate::plot::{Figure, Panel, Series};
 use anyhow::{Context, Result, anyhow, bail};
 use edrill::calibrate::{
-    Calibration, CalibrationInput, CutUnknowns, FitOptions, ParameterKind, SampleKind, calibrate,
+    Calibration, CalibrationInput, CutUnknowns, DriveCalibration, FitOptions, Parameter,
+    ParameterKind, SampleKind, calibrate, calibrate_drives,
 };
 use edrill::cutting::ToolEfficiency;
+use edrill::hydraulics::PressureModel;
 use edrill::units::{Dimension, parse_as};
 use serde::Serialize;
 use std::io::Write;
@@ -25,6 +28,9 @@ pub enum Fit {
     Eta,
     /// SE and η_tool both (reported as confounded: their quotient only).
     SeAndEta,
+    /// η_tool at each operating point (advance and rotary speed) the log cuts at, with the
+    /// scenario's soil SE, and the map η(v, ω) through them (six points or more).
+    EtaMap,
 }
 
 #[derive(clap::Args)]
@@ -34,8 +40,12 @@ rig_torque_nm, rig_force_kn, optional axial_speed_m_per_min, pump_pressure_bar, 
 flow_l_per_min, rotary_kw ...; `edrill run --out`'s power.csv reads as one) or LAS 2.0 (.las). \
 --mapping names a rig's own columns in a [log] section. One log is one pass (a pilot, or a ream). \
 The fit: torque & drag with the scenario's string and bore, the paper's cut at the set thrust; \
-Gauss-Newton (argmin), intervals from s²(JᵀWJ)⁻¹ and Student t.\n\n\
---svg: measured and fitted rig torque and rig force against the tool position (cutting samples).")]
+Gauss-Newton (argmin), intervals from s²(JᵀWJ)⁻¹ and Student t. Where the log has them, the \
+pump law (the scenario's form: base + per metre, or a Bingham mud's PV and YP through the \
+circuit) is fitted to the pump's steady states, and each drive's efficiency to its electrical \
+power (rotary_electrical_kw, mast_electrical_kw, pump_electrical_kw).\n\n\
+--svg: measured and fitted rig torque and rig force against the tool position (cutting samples), \
+and the pump pressure (steady states).")]
 pub struct Args {
     /// The drive log (CSV or LAS 2.0).
     pub log: PathBuf,
@@ -87,20 +97,27 @@ pub struct Args {
     /// Print a JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
-    /// Write the scenario with the fitted μ·β (μ = μ·β/β, β kept) and SE (or η) in place.
+    /// Write the scenario with the fitted μ·β (μ = μ·β/β, β kept), SE (or η, or η's map) and
+    /// pump law in place.
     #[arg(long, value_name = "FILE")]
     pub write_scenario: Option<PathBuf>,
-    /// Plot measured against fitted torque and force along the bore as SVG.
+    /// Plot measured against fitted torque, force and pump pressure along the bore as SVG.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// The same plot as PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
 }
 
 /// A fitted parameter as `--json` prints it.
 #[derive(Serialize)]
 pub struct ParameterRow {
-    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`.
+    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`,
+    /// `tool_efficiency[0]` (at an operating point), `base_pressure`, `pressure_per_metre`,
+    /// `plastic_viscosity`, `yield_point`, `rotary_efficiency`, `mast_efficiency`,
+    /// `pump_set_efficiency`.
     pub name: String,
-    /// SI unit of the value: `1` or `Pa`.
+    /// SI unit of the value: `1`, `Pa`, `Pa/m` or `Pa s`.
     pub unit: &'static str,
     pub value: f64,
     pub standard_error: f64,
@@ -121,6 +138,10 @@ pub struct Report {
     pub parameters: Vec<ParameterRow>,
     /// Layers along the bore, m.
     pub layers: Vec<edrill::calibrate::Layer>,
+    /// With `--fit eta-map`: the operating points (SI) whose `tool_efficiency[k]` is fitted.
+    pub operating_points: Vec<edrill::calibrate::OperatingPoint>,
+    /// With `--fit eta-map`: how well the map η(v, ω) fits the points' η, when fitted.
+    pub efficiency_map: Option<edrill::cutting::FitReport>,
     pub boundaries_m: Vec<f64>,
     /// Samples per kind, strokes, rod connections.
     pub samples: usize,
@@ -134,15 +155,19 @@ pub struct Report {
     pub pump_steady_states: usize,
     pub torque_noise_nm: f64,
     pub force_noise_n: f64,
+    /// Noise of the pump pressure from the pump law's residuals, Pa.
+    pub pressure_noise_pa: Option<f64>,
     pub residual_variance: f64,
     pub degrees_of_freedom: usize,
     pub confounded: Vec<(String, String)>,
     pub warnings: Vec<String>,
     /// Each fitted sample: logged and fitted torque (N·m) and force (N).
     pub residuals: Vec<edrill::calibrate::Residual>,
+    /// Each steady-state sample of the pump law: logged and fitted pressure (Pa).
+    pub pressure_residuals: Vec<edrill::calibrate::PressureResidual>,
 }
 
-fn report(log: &str, scenario: &str, n: usize, c: &Calibration) -> Report {
+fn report(log: &str, scenario: &str, n: usize, c: &Calibration, d: &DriveCalibration) -> Report {
     let seg = &c.segmentation;
     Report {
         log: log.to_string(),
@@ -150,12 +175,10 @@ fn report(log: &str, scenario: &str, n: usize, c: &Calibration) -> Report {
         parameters: c
             .parameters
             .iter()
+            .chain(&d.parameters)
             .map(|p| ParameterRow {
                 name: p.kind.name(),
-                unit: match p.kind {
-                    ParameterKind::WallFriction | ParameterKind::Efficiency => "1",
-                    _ => "Pa",
-                },
+                unit: p.kind.unit(),
                 value: p.value,
                 standard_error: p.standard_error,
                 low_95: p.low,
@@ -165,6 +188,8 @@ fn report(log: &str, scenario: &str, n: usize, c: &Calibration) -> Report {
             })
             .collect(),
         layers: c.layers.layers.clone(),
+        operating_points: c.operating_points.clone(),
+        efficiency_map: c.efficiency_map().and_then(Result::ok).map(|m| m.fit),
         boundaries_m: c.layers.boundaries.clone(),
         samples: n,
         cutting: seg.count(SampleKind::Cutting),
@@ -176,16 +201,19 @@ fn report(log: &str, scenario: &str, n: usize, c: &Calibration) -> Report {
         pump_steady_states: seg.pump_steady.len(),
         torque_noise_nm: c.torque_noise,
         force_noise_n: c.force_noise,
+        pressure_noise_pa: d.pressure_noise,
         residual_variance: c.residual_variance,
         degrees_of_freedom: c.degrees_of_freedom,
-        confounded: c.confounded.clone(),
-        warnings: c.warnings.clone(),
+        confounded: c.confounded.iter().chain(&d.confounded).cloned().collect(),
+        warnings: c.warnings.iter().chain(&d.warnings).cloned().collect(),
         residuals: c.residuals.clone(),
+        pressure_residuals: d.pressure_residuals.clone(),
     }
 }
 
-/// Measured against fitted rig torque and force along the bore, cutting samples.
-fn figure(c: &Calibration, name: &str) -> Figure {
+/// Measured against fitted rig torque and force along the bore (cutting samples), and the pump
+/// pressure (steady states) where the pump law was fitted.
+fn figure(c: &Calibration, d: &DriveCalibration, name: &str) -> Figure {
     let cut: Vec<_> = c
         .residuals
         .iter()
@@ -195,26 +223,52 @@ fn figure(c: &Calibration, name: &str) -> Figure {
         label: label.into(),
         points: cut.iter().map(|r| (r.s, f(r))).collect(),
     };
-    Figure::new(
-        format!("Calibration: {name}"),
-        "tool position [m]",
-        vec![
-            Panel {
-                y_label: "rig torque [kN m]".into(),
-                series: vec![
-                    line("logged", &|r| r.torque / 1e3),
-                    line("fitted", &|r| r.fitted_torque / 1e3),
-                ],
-            },
-            Panel {
-                y_label: "rig force [kN]".into(),
-                series: vec![
-                    line("logged", &|r| r.force / 1e3),
-                    line("fitted", &|r| r.fitted_force / 1e3),
-                ],
-            },
-        ],
-    )
+    let mut panels = vec![
+        Panel {
+            y_label: "rig torque [kN m]".into(),
+            series: vec![
+                line("logged", &|r| r.torque / 1e3),
+                line("fitted", &|r| r.fitted_torque / 1e3),
+            ],
+        },
+        Panel {
+            y_label: "rig force [kN]".into(),
+            series: vec![
+                line("logged", &|r| r.force / 1e3),
+                line("fitted", &|r| r.fitted_force / 1e3),
+            ],
+        },
+    ];
+    if !d.pressure_residuals.is_empty() {
+        let line = |label: &str, f: &dyn Fn(&edrill::calibrate::PressureResidual) -> f64| Series {
+            label: label.into(),
+            points: d.pressure_residuals.iter().map(|r| (r.s, f(r))).collect(),
+        };
+        panels.push(Panel {
+            y_label: "pump pressure [bar]".into(),
+            series: vec![
+                line("logged", &|r| r.pressure / 1e5),
+                line("fitted", &|r| r.fitted_pressure / 1e5),
+            ],
+        });
+    }
+    Figure::new(format!("Calibration: {name}"), "tool position [m]", panels)
+}
+
+/// How the summary shows a parameter: the factor from SI and the unit.
+fn shown_unit(kind: ParameterKind) -> (f64, &'static str) {
+    match kind {
+        ParameterKind::SpecificEnergyOverEfficiency { .. }
+        | ParameterKind::SpecificEnergy { .. } => (3.6e6, " kWh/m3"),
+        ParameterKind::BasePressure => (1e5, " bar"),
+        ParameterKind::PressurePerMetre => (1e5, " bar/m"),
+        ParameterKind::PlasticViscosity => (1e-3, " cP"),
+        ParameterKind::YieldPoint => (1.0, " Pa"),
+        ParameterKind::WallFriction
+        | ParameterKind::Efficiency
+        | ParameterKind::PointEfficiency { .. }
+        | ParameterKind::DriveEfficiency { .. } => (1.0, ""),
+    }
 }
 
 /// Today's date (UTC) as `YYYY-MM-DD` (Hinnant's civil-from-days).
@@ -239,6 +293,7 @@ fn write_scenario(
     args: &Args,
     s: &edrill_scenario::Scenario,
     c: &Calibration,
+    d: &DriveCalibration,
     shown: &str,
     path: &std::path::Path,
 ) -> Result<()> {
@@ -277,7 +332,7 @@ fn write_scenario(
             .zip(eta)
             .map(|(q, eta)| q * eta)
         }
-        Fit::Eta => None,
+        Fit::Eta | Fit::EtaMap => None,
     };
     if c.layers.layers.len() > 1 {
         eprintln!(
@@ -285,18 +340,55 @@ fn write_scenario(
             c.layers.layers.len()
         );
     }
+    let mut mud = (None, None);
+    let pump_law = match d.pressure_model {
+        Some(PressureModel::Linear {
+            base_pressure,
+            loss_per_metre,
+        }) => Some((base_pressure, loss_per_metre)),
+        Some(PressureModel::Circuit { .. }) => {
+            let value = |k| d.parameter(k).map(|p: &Parameter| p.value);
+            mud = (
+                value(ParameterKind::PlasticViscosity),
+                value(ParameterKind::YieldPoint),
+            );
+            None
+        }
+        None => None,
+    };
     let values = edrill_scenario::calibrated::Calibrated {
         mu_beta: c.parameter(ParameterKind::WallFriction).map(|p| p.value),
         specific_energy,
         efficiency: c.parameter(ParameterKind::Efficiency).map(|p| p.value),
+        efficiency_points: match c.efficiency_map() {
+            Some(Ok(_)) => Some(c.efficiency_points()),
+            Some(Err(e)) => {
+                eprintln!("warning: the tool's efficiency is not written: {e}");
+                None
+            }
+            None => None,
+        },
+        pump_law,
+        mud,
         source,
     };
-    let (out, _) = edrill_scenario::calibrated::rewrite(
+    let (out, _, left_out) = edrill_scenario::calibrated::rewrite(
         &args.scenario.display().to_string(),
         &text,
         args.scenario.parent(),
         &values,
     )?;
+    for note in left_out {
+        eprintln!("warning: {note}");
+    }
+    if d.parameters
+        .iter()
+        .any(|p| matches!(p.kind, ParameterKind::DriveEfficiency { .. }))
+    {
+        eprintln!(
+            "warning: the drives' efficiencies are reported, not written: the scenario's drives are presets or inline tables"
+        );
+    }
     write_file(path, |w| Ok(w.write_all(out.as_bytes())?))
 }
 
@@ -337,6 +429,9 @@ pub fn run(args: &Args) -> Result<()> {
             specific_energy: power.soil.specific_energy,
         },
         Fit::SeAndEta => CutUnknowns::SpecificEnergyAndEfficiency,
+        Fit::EtaMap => CutUnknowns::EfficiencyMap {
+            specific_energy: power.soil.specific_energy,
+        },
     };
     let stations = s
         .bore
@@ -359,22 +454,41 @@ pub fn run(args: &Args) -> Result<()> {
     let options = FitOptions::default();
     let c =
         calibrate(&log, &input, &options).map_err(|e| anyhow!("{}: {e}", args.log.display()))?;
+    let drives = calibrate_drives(&log, &c.segmentation, &s.rig.pressure)
+        .map_err(|e| anyhow!("{}: the pump law and the drives: {e}", args.log.display()))?;
     let boot = match args.bootstrap {
-        Some(n) => Some(
-            edrill::calibrate::bootstrap(&log, &input, &options, &c, n, args.seed)
-                .map_err(|e| anyhow!("{}: bootstrap: {e}", args.log.display()))?,
-        ),
+        Some(n) => {
+            let fail = |e| anyhow!("{}: bootstrap: {e}", args.log.display());
+            let mut b = edrill::calibrate::bootstrap(&log, &input, &options, &c, n, args.seed)
+                .map_err(fail)?;
+            b.extend(
+                edrill::calibrate::bootstrap_drives(
+                    &log,
+                    &c.segmentation,
+                    &s.rig.pressure,
+                    &drives,
+                    n,
+                    args.seed,
+                )
+                .map_err(fail)?,
+            );
+            Some(b)
+        }
         None => None,
     };
     let shown = args.log.display().to_string();
-    if let Some(path) = &args.svg {
-        let svg = figure(&c, &shown).svg()?;
-        write_file(path, |w| Ok(w.write_all(svg.as_bytes())?))?;
+    let plots = crate::output::Outputs {
+        svg: args.svg.clone(),
+        png: args.png.clone(),
+        ..Default::default()
+    };
+    if plots.wants_figure() {
+        plots.write_figure(&figure(&c, &drives, &shown))?;
     }
     if let Some(path) = &args.write_scenario {
-        write_scenario(args, &s, &c, &shown, path)?;
+        write_scenario(args, &s, &c, &drives, &shown, path)?;
     }
-    let mut r = report(&shown, &s.name, log.len(), &c);
+    let mut r = report(&shown, &s.name, log.len(), &c, &drives);
     if let Some(b) = &boot {
         for (row, bi) in r.parameters.iter_mut().zip(b) {
             row.bootstrap_low_95 = Some(bi.low);
@@ -429,8 +543,15 @@ pub fn run(args: &Args) -> Result<()> {
     )?;
     writeln!(
         out,
-        "  noise: torque {:.1} N m, force {:.0} N; s² = {:.3} on {} degrees of freedom",
-        r.torque_noise_nm, r.force_noise_n, r.residual_variance, r.degrees_of_freedom
+        "  noise: torque {:.1} N m, force {:.0} N{}; s² = {:.3} on {} degrees of freedom",
+        r.torque_noise_nm,
+        r.force_noise_n,
+        r.pressure_noise_pa.map_or(String::new(), |p| format!(
+            ", pump pressure {:.3} bar",
+            p / 1e5
+        )),
+        r.residual_variance,
+        r.degrees_of_freedom
     )?;
     writeln!(out)?;
     writeln!(
@@ -438,16 +559,16 @@ pub fn run(args: &Args) -> Result<()> {
         "  {:<20} {:>14} {:>30}",
         "parameter", "value", "95 % interval"
     )?;
-    for (p, row) in c.parameters.iter().zip(&r.parameters) {
-        let (v, lo, hi, unit) = match p.kind {
-            ParameterKind::WallFriction | ParameterKind::Efficiency => (p.value, p.low, p.high, ""),
-            _ => (p.value / 3.6e6, p.low / 3.6e6, p.high / 3.6e6, " kWh/m3"),
-        };
+    for (p, row) in c
+        .parameters
+        .iter()
+        .chain(&drives.parameters)
+        .zip(&r.parameters)
+    {
+        let (f, unit) = shown_unit(p.kind);
+        let (v, lo, hi) = (p.value / f, p.low / f, p.high / f);
         let boot = match (row.bootstrap_low_95, row.bootstrap_high_95) {
-            (Some(l), Some(h)) => {
-                let f = if unit.is_empty() { 1.0 } else { 3.6e6 };
-                format!("   bootstrap [{:.4}, {:.4}]", l / f, h / f)
-            }
+            (Some(l), Some(h)) => format!("   bootstrap [{:.4}, {:.4}]", l / f, h / f),
             _ => String::new(),
         };
         writeln!(
@@ -457,6 +578,25 @@ pub fn run(args: &Args) -> Result<()> {
             format!("{v:.4}{unit}"),
             format!("[{lo:.4}, {hi:.4}]{unit}")
         )?;
+    }
+    if !r.operating_points.is_empty() {
+        writeln!(out)?;
+        for (k, o) in r.operating_points.iter().enumerate() {
+            writeln!(
+                out,
+                "  operating point {k}: {:.3} m/min, {:.1} rpm ({} cutting samples)",
+                o.advance * 60.0,
+                edrill::units::to_rpm(o.rotary_speed),
+                o.samples
+            )?;
+        }
+        if let Some(m) = &r.efficiency_map {
+            writeln!(
+                out,
+                "  efficiency map η(v, ω) through the {} points: rms residual {:.4}, largest {:.4}",
+                m.points, m.rms_residual, m.max_residual
+            )?;
+        }
     }
     if !r.layers.is_empty() {
         writeln!(out)?;

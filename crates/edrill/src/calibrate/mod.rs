@@ -1,5 +1,6 @@
-//! Calibration from drive logs: the soil's specific energy per layer and the wall friction,
-//! fitted to what the rig's drives record (paper section 2.4), each with a 95 % interval.
+//! Calibration from drive logs: the soil's specific energy per layer, the wall friction, the pump
+//! law and the drive efficiencies, fitted to what the rig's drives record (paper section 2.4),
+//! each with a 95 % interval.
 //!
 //! A [`DriveLog`] is the rig's record in SI: time, tool position, rotary speed, rig torque and
 //! rig force, and optionally axial speed, pump pressure and flow and electrical power per drive
@@ -33,17 +34,30 @@
 //! η also sets the wearflat contact, so they separate, but weakly (the correlation is reported). Any other pair of
 //! parameters whose estimates correlate beyond 0.99 is warned of too.
 //!
+//! **The tool's efficiency map** ([`CutUnknowns::EfficiencyMap`]): with SE given (one soil),
+//! the cutting samples are grouped by operating point ([`operating_points`]: advance and rotary
+//! speed within a band of the point's first sample, the set points a rig cuts at) and one η_tool
+//! fitted per point, as the paper's map came from measured points (section 2.6); the map
+//! `η(v, ω)` through them is [`crate::cutting::EfficiencyMap`]'s logistic quadratic. A change of
+//! the cut's `q` along the bore is read as η's, not as a layer's; the map's own interval (the
+//! points' propagated through its fit) is left out.
+//!
 //! **Layers** ([`layers`]): the apparent `q` of each cutting sample (its torque less the fitted
 //! wall torque, closed form since torque & drag is linear in the tool torque; under the bit–rock
 //! law the rotary's share alone, a proxy) against the tool position, split by binary segmentation (the exact least-squares two-segment split of each
 //! piece, kept while it lowers the BIC).
 //!
+//! **The pump law and the drive efficiencies** ([`drives`]): the scenario's pump law (the paper's
+//! base + per metre, or a Bingham mud's μ_p and τ_y through the circuit model) fitted to the
+//! pump's steady states, and each drive's efficiency to its logged electrical power; fitted
+//! apart from the above (they share no parameter with it).
+//!
 //! Left out: a thrust inferred from the mast force (the paper law's is given), static friction of still
-//! samples, the pump law and the drive efficiencies (the log's pressure, flow and electrical power
-//! are read but not fitted), and the layer boundaries' own uncertainty (the fit takes them as
+//! samples, and the layer boundaries' own uncertainty (the fit takes them as
 //! found). [`bootstrap`] gives percentile intervals from a residual bootstrap besides the
 //! covariance's.
 
+pub mod drives;
 pub mod fit;
 pub mod layers;
 pub mod segment;
@@ -52,12 +66,15 @@ pub mod synthetic;
 #[cfg(test)]
 mod tests;
 
+pub use drives::{
+    DriveCalibration, PowerResidual, PressureResidual, bootstrap_drives, calibrate_drives,
+};
 pub use fit::{
-    BootstrapInterval, Calibration, CalibrationError, CalibrationInput, CutUnknowns, FitOptions,
-    Parameter, ParameterKind, Residual, bootstrap, calibrate,
+    BootstrapInterval, Calibration, CalibrationError, CalibrationInput, CutUnknowns, DriveKind,
+    FitOptions, Parameter, ParameterKind, Residual, bootstrap, calibrate,
 };
 pub use layers::{ChangePoints, Layer, find_layers};
-pub use segment::{SampleKind, Segmentation, Segmenter, segment};
+pub use segment::{OperatingPoint, SampleKind, Segmentation, Segmenter, operating_points, segment};
 
 /// A drive log in SI, one entry per sample in each channel, in time order. A value that was not
 /// measured (a LAS NULL, an empty cell) is NaN; a sample whose needed channel is NaN is not fitted.

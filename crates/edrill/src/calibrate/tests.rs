@@ -5,6 +5,7 @@
 use super::synthetic::Step;
 use super::*;
 use crate::bore::{BorePath, Section};
+use crate::cutting::{EfficiencyMap, EfficiencyPoint};
 use crate::friction::{Model as FrictionModel, StringFriction, StringGeometry};
 use crate::units::rpm;
 use rand::{Rng, SeedableRng};
@@ -68,6 +69,23 @@ fn gauss(rng: &mut ChaCha8Rng) -> f64 {
 }
 
 fn simulate(plan: &[Step], truth: &Truth, noise: (f64, f64), seed: u64) -> DriveLog {
+    simulate_steps(
+        plan,
+        truth.mu_beta,
+        &|st| (truth.quotient)(st.s),
+        noise,
+        seed,
+    )
+}
+
+/// [`simulate`] with `SE/η` at each cutting step.
+fn simulate_steps(
+    plan: &[Step],
+    mu_beta: f64,
+    quotient: &dyn Fn(&Step) -> f64,
+    noise: (f64, f64),
+    seed: u64,
+) -> DriveLog {
     let g = geometry();
     synthetic::simulate(
         plan,
@@ -76,8 +94,8 @@ fn simulate(plan: &[Step], truth: &Truth, noise: (f64, f64), seed: u64) -> Drive
             string: string(0.0),
             face: FACE,
             thrust: THRUST,
-            mu_beta: truth.mu_beta,
-            quotient: truth.quotient,
+            mu_beta,
+            quotient,
         },
         noise,
         seed,
@@ -365,6 +383,176 @@ fn eta_is_fitted_where_se_is_given() {
     assert!(c.confounded.is_empty());
 }
 
+/// The log of a ream (μ·β 0.25, SE [`MAP_SE`]) whose stroke `r` is cut at `points[r mod n]`'s
+/// speeds with its η there.
+fn map_log(points: &[EfficiencyPoint], noise: (f64, f64), seed: u64) -> DriveLog {
+    let mut plan = ream_plan(LENGTH);
+    let speeds: Vec<(f64, f64)> = points.iter().map(|p| (p.advance, p.rotary_speed)).collect();
+    synthetic::at_operating_points(&mut plan, &speeds);
+    let quotient = |st: &Step| {
+        let p = points
+            .iter()
+            .find(|p| p.advance == st.v.abs() && p.rotary_speed == st.omega)
+            .expect("each cutting step at a point");
+        MAP_SE / p.efficiency
+    };
+    simulate_steps(&plan, 0.25, &quotient, noise, seed)
+}
+
+const MAP_SE: f64 = 2.0e7;
+
+#[test]
+fn an_efficiency_map_is_fitted_through_the_eta_of_each_operating_point() {
+    // The illustrative map's eight (v, ω, η) as the ream's set points, SE given, no noise: each
+    // point found with its set speeds (1e-9), its η to 1e-6 (the fit's tolerance), the map
+    // through them equal to the map through the truth at every point and between (1e-5).
+    let truth = crate::cutting::efficiency_map::illustrative_points();
+    let log = map_log(&truth, (0.0, 0.0), 1);
+    let g = geometry();
+    let options = FitOptions {
+        noise: Some((1.0, 1.0)),
+        ..FitOptions::default()
+    };
+    let unknowns = CutUnknowns::EfficiencyMap {
+        specific_energy: MAP_SE,
+    };
+    let c = calibrate(&log, &input(&g, unknowns), &options).unwrap();
+    assert_eq!(
+        c.operating_points.len(),
+        truth.len(),
+        "{:?}",
+        c.operating_points
+    );
+    assert_eq!(c.parameters.len(), 1 + truth.len());
+    // One soil: the change of q between the points is η's, not a layer's.
+    assert_eq!(c.layers.layers.len(), 1, "{:?}", c.layers);
+    for (k, (o, t)) in c.operating_points.iter().zip(&truth).enumerate() {
+        approx::assert_relative_eq!(o.advance, t.advance, max_relative = 1e-9);
+        approx::assert_relative_eq!(o.rotary_speed, t.rotary_speed, max_relative = 1e-9);
+        let p = c
+            .parameter(ParameterKind::PointEfficiency { point: k })
+            .unwrap();
+        approx::assert_relative_eq!(p.value, t.efficiency, max_relative = 1e-6);
+    }
+    let fitted = c.efficiency_map().unwrap().unwrap();
+    let exact = EfficiencyMap::fit(&truth).unwrap();
+    for v in [0.2, 0.35, 0.5, 0.8] {
+        for w in [40.0, 70.0, 100.0, 120.0] {
+            let (v, w) = (v / 60.0, rpm(w));
+            approx::assert_relative_eq!(
+                fitted.efficiency(v, w),
+                exact.efficiency(v, w),
+                max_relative = 1e-5
+            );
+        }
+    }
+    assert!(c.warnings.is_empty(), "{:?}", c.warnings);
+}
+
+#[test]
+fn each_operating_points_eta_interval_covers_the_truth_in_88_to_99_percent_of_100_seeds() {
+    // As the layers' coverage test: σ 40 N·m and 400 N, estimated; μ·β and each point's η.
+    let truth = crate::cutting::efficiency_map::illustrative_points();
+    let g = geometry();
+    let unknowns = CutUnknowns::EfficiencyMap {
+        specific_energy: MAP_SE,
+    };
+    let values: Vec<f64> = std::iter::once(0.25)
+        .chain(truth.iter().map(|t| t.efficiency))
+        .collect();
+    let mut hits = vec![0usize; values.len()];
+    let seeds = std::env::var("SEEDS").map_or(100, |v| v.parse().unwrap());
+    for seed in 0..seeds {
+        let log = map_log(&truth, NOISE, seed);
+        let c = calibrate(&log, &input(&g, unknowns), &FitOptions::default()).unwrap();
+        assert_eq!(c.parameters.len(), values.len(), "seed {seed}");
+        for (k, p) in c.parameters.iter().enumerate() {
+            hits[k] += usize::from(p.covers(values[k]));
+        }
+    }
+    eprintln!("coverage over {seeds} seeds (μ·β, η per point): {hits:?}");
+    for (k, h) in hits.iter().enumerate() {
+        let share = *h as f64 / seeds as f64;
+        assert!(
+            (0.88..=0.99).contains(&share),
+            "parameter {k}: {h} of {seeds}"
+        );
+    }
+}
+
+#[test]
+fn too_few_operating_points_give_eta_at_each_and_no_map_with_a_warning() {
+    // Four set points: η at each (within 1e-6, no noise), no map, said. Seven set points with
+    // the last's 24 samples below the 30 asked: it is left out, said, and the map goes through
+    // the other six (1e-5).
+    let truth: Vec<EfficiencyPoint> = crate::cutting::efficiency_map::illustrative_points()
+        .into_iter()
+        .take(4)
+        .collect();
+    let log = map_log(&truth, (0.0, 0.0), 1);
+    let g = geometry();
+    let unknowns = CutUnknowns::EfficiencyMap {
+        specific_energy: MAP_SE,
+    };
+    let options = FitOptions {
+        noise: Some((1.0, 1.0)),
+        ..FitOptions::default()
+    };
+    let c = calibrate(&log, &input(&g, unknowns), &options).unwrap();
+    assert_eq!(c.operating_points.len(), 4);
+    for (k, t) in truth.iter().enumerate() {
+        let p = c
+            .parameter(ParameterKind::PointEfficiency { point: k })
+            .unwrap();
+        approx::assert_relative_eq!(p.value, t.efficiency, max_relative = 1e-6);
+    }
+    assert!(matches!(
+        c.efficiency_map(),
+        Some(Err(crate::cutting::MapError::TooFewPoints {
+            got: 4,
+            need: 6
+        }))
+    ));
+    assert!(
+        c.warnings
+            .iter()
+            .any(|w| w.contains("4 operating points") && w.contains("at least 6 points")),
+        "{:?}",
+        c.warnings
+    );
+    // Each point has 5 rods of 12 samples: asking for 61 leaves all out.
+    let strict = FitOptions {
+        min_point_samples: 61,
+        ..options.clone()
+    };
+    let e = calibrate(&log, &input(&g, unknowns), &strict).unwrap_err();
+    assert!(matches!(e, CalibrationError::TooFewSamples { .. }), "{e}");
+    let all = crate::cutting::efficiency_map::illustrative_points();
+    // Six not on one conic (the first six lie on two lines), then the one left out.
+    let seven: Vec<EfficiencyPoint> = [0, 1, 3, 4, 6, 7, 2].iter().map(|&i| all[i]).collect();
+    let log = map_log(&seven, (0.0, 0.0), 1);
+    let options = FitOptions {
+        min_point_samples: 30,
+        ..options
+    };
+    let c = calibrate(&log, &input(&g, unknowns), &options).unwrap();
+    assert_eq!(c.operating_points.len(), 6);
+    assert_eq!(
+        c.warnings,
+        vec![
+            "24 cutting samples at 1 operating point(s) with fewer than 30 samples each are not fitted"
+        ]
+    );
+    let map = c.efficiency_map().unwrap().unwrap();
+    for t in &seven[..6] {
+        approx::assert_relative_eq!(
+            map.efficiency(t.advance, t.rotary_speed),
+            t.efficiency,
+            max_relative = 1e-5
+        );
+    }
+}
+
 #[test]
 fn change_points_split_a_step_and_keep_a_constant() {
     // Exact: the split lies between the step's two samples; noise-free constant: one layer.
@@ -406,9 +594,16 @@ fn the_bootstrap_agrees_with_the_covariance_intervals() {
     let options = FitOptions::default();
     let c = calibrate(&log, &inp, &options).unwrap();
     let b = bootstrap(&log, &inp, &options, &c, 200, 7).unwrap();
-    for (p, bi) in c.parameters.iter().zip(&b) {
+    assert_bootstrap_agrees(&c.parameters, &b, 200);
+}
+
+/// Each of 200 refits converged, each percentile interval holds its estimate, and its width is
+/// within 30 % of the covariance interval's.
+fn assert_bootstrap_agrees(parameters: &[Parameter], boot: &[BootstrapInterval], refits: usize) {
+    assert_eq!(parameters.len(), boot.len());
+    for (p, bi) in parameters.iter().zip(boot) {
         assert_eq!(p.kind, bi.kind);
-        assert_eq!(bi.refits, 200);
+        assert_eq!(bi.refits, refits);
         assert!(bi.low <= p.value && p.value <= bi.high, "{p:?} {bi:?}");
         let ratio = (bi.high - bi.low) / (p.high - p.low);
         eprintln!(
@@ -417,4 +612,345 @@ fn the_bootstrap_agrees_with_the_covariance_intervals() {
         );
         assert!((ratio - 1.0).abs() < 0.3, "{}: {ratio}", p.kind.name());
     }
+}
+
+// The pump law and the drive efficiencies.
+
+use crate::hydraulics::{Circuit, Fluid, PressureModel, Rheology};
+
+const LINEAR: PressureModel = PressureModel::Linear {
+    base_pressure: 20e5,
+    loss_per_metre: 0.1e5,
+};
+const ETAS: [f64; 3] = [0.95 * 0.93, 0.92 * 0.93, 0.85 * 0.9];
+
+fn bingham(plastic_viscosity: f64, yield_point: f64) -> PressureModel {
+    PressureModel::Circuit {
+        fluid: Fluid {
+            density: 1100.0,
+            rheology: Rheology::Bingham {
+                plastic_viscosity,
+                yield_point,
+            },
+        },
+        circuit: Circuit {
+            rods_inner_diameter: 0.05,
+            rods_outer_diameter: 0.073,
+            hole_diameter: 0.3,
+            nozzle_area: 2e-4,
+            discharge_coefficient: 0.95,
+            surface_loss: 2e5,
+        },
+    }
+}
+
+/// The reference ream's noise-free log with the pump at `flows` (m³/s) in turn rod by rod, off
+/// while the string stands still.
+fn pumped_log(pressure: PressureModel, flows: &[f64]) -> DriveLog {
+    let plan = ream_plan(LENGTH);
+    let log = simulate(
+        &plan,
+        &Truth {
+            mu_beta: 0.25,
+            quotient: &|_| 3.0e7 / 0.35,
+        },
+        (0.0, 0.0),
+        0,
+    );
+    let flow = |i: usize| {
+        let st = plan[i];
+        if st.omega == 0.0 && st.v == 0.0 {
+            0.0
+        } else {
+            flows[((LENGTH - st.s) / ROD).floor() as usize % flows.len()]
+        }
+    };
+    synthetic::with_drives(
+        &log,
+        &synthetic::DriveTruth {
+            pressure,
+            flow: &flow,
+            efficiencies: ETAS,
+        },
+    )
+}
+
+fn drives_of(log: &DriveLog, pressure: &PressureModel) -> DriveCalibration {
+    let seg = segment(log, &Segmenter::default());
+    calibrate_drives(log, &seg, pressure).unwrap()
+}
+
+fn value(c: &DriveCalibration, kind: ParameterKind) -> f64 {
+    c.parameter(kind)
+        .unwrap_or_else(|| panic!("{} not fitted: {:?}", kind.name(), c.warnings))
+        .value
+}
+
+const FLOWS: [f64; 3] = [1.5e-3, 2.5e-3, 3.5e-3];
+const EFFICIENCIES: [ParameterKind; 3] = [
+    ParameterKind::DriveEfficiency {
+        drive: DriveKind::Rotary,
+    },
+    ParameterKind::DriveEfficiency {
+        drive: DriveKind::Mast,
+    },
+    ParameterKind::DriveEfficiency {
+        drive: DriveKind::Pump,
+    },
+];
+
+#[test]
+fn a_noiseless_log_gives_back_its_pump_law_and_drive_efficiencies() {
+    // Both pump laws and the three efficiencies to 1e-9 (relative), every sample laminar.
+    let start = bingham(0.03, 5.0);
+    for (truth, given, expect) in [
+        (
+            LINEAR,
+            LINEAR,
+            vec![
+                (ParameterKind::BasePressure, 20e5),
+                (ParameterKind::PressurePerMetre, 0.1e5),
+            ],
+        ),
+        (
+            bingham(0.015, 10.0),
+            start,
+            vec![
+                (ParameterKind::PlasticViscosity, 0.015),
+                (ParameterKind::YieldPoint, 10.0),
+            ],
+        ),
+    ] {
+        let c = drives_of(&pumped_log(truth, &FLOWS), &given);
+        for (kind, v) in expect {
+            approx::assert_relative_eq!(value(&c, kind), v, max_relative = 1e-9);
+        }
+        for (kind, eta) in EFFICIENCIES.iter().zip(ETAS) {
+            approx::assert_relative_eq!(value(&c, *kind), eta, max_relative = 1e-9);
+        }
+        assert!(
+            c.pressure_residuals.len() > 100,
+            "{}",
+            c.pressure_residuals.len()
+        );
+        for r in &c.pressure_residuals {
+            approx::assert_relative_eq!(r.fitted_pressure, r.pressure, max_relative = 1e-9);
+        }
+        assert_eq!(
+            c.confounded,
+            vec![(
+                "pump_efficiency".to_string(),
+                "pump_drive_efficiency".to_string()
+            )]
+        );
+        // A ream: only the circuit's note that its returns are all taken to the rig.
+        assert!(
+            c.warnings.iter().all(|w| w.contains("pulled pass")),
+            "{:?}",
+            c.warnings
+        );
+    }
+}
+
+#[test]
+fn pump_law_and_efficiency_intervals_cover_the_truth_in_88_to_99_percent_of_100_seeds() {
+    // σ 2 kPa on the pressure, 50 W on each electrical power, 40 N·m and 400 N on the loads
+    // (which enter the drives' output: errors in variables, a bias of (σ_x/x)² ≈ 4e-4 of the
+    // slope, a third of its standard error). Each interval must hold the truth in 88 to 99 runs.
+    let noise = synthetic::Noise {
+        torque: 40.0,
+        force: 400.0,
+        pressure: 2e3,
+        power: 50.0,
+    };
+    for (truth, given, laws) in [
+        (
+            LINEAR,
+            bingham(0.03, 5.0),
+            [
+                (ParameterKind::BasePressure, 20e5),
+                (ParameterKind::PressurePerMetre, 0.1e5),
+            ],
+        ),
+        (
+            bingham(0.015, 10.0),
+            bingham(0.03, 5.0),
+            [
+                (ParameterKind::PlasticViscosity, 0.015),
+                (ParameterKind::YieldPoint, 10.0),
+            ],
+        ),
+    ] {
+        let given = if matches!(truth, PressureModel::Linear { .. }) {
+            LINEAR
+        } else {
+            given
+        };
+        let clean = pumped_log(truth, &FLOWS);
+        let truths: Vec<(ParameterKind, f64)> = laws
+            .into_iter()
+            .chain(EFFICIENCIES.into_iter().zip(ETAS))
+            .collect();
+        let mut hits = vec![0usize; truths.len()];
+        let seeds = std::env::var("SEEDS").map_or(100, |v| v.parse().unwrap());
+        for seed in 0..seeds {
+            let c = drives_of(&synthetic::noisy(&clean, &noise, seed), &given);
+            for (h, (kind, v)) in hits.iter_mut().zip(&truths) {
+                let p = c
+                    .parameter(*kind)
+                    .unwrap_or_else(|| panic!("{kind:?}: {:?}", c.warnings));
+                assert!(p.low < p.value && p.value < p.high);
+                if p.covers(*v) {
+                    *h += 1;
+                }
+            }
+        }
+        eprintln!("{truth:?}: coverage over {seeds} seeds {hits:?}");
+        for (h, (kind, _)) in hits.iter().zip(&truths) {
+            assert!((88..=99).contains(h), "{}: {h} of {seeds}", kind.name());
+        }
+    }
+}
+
+#[test]
+fn at_one_flow_plastic_viscosity_and_yield_point_are_confounded() {
+    // One flow: the columns of μ_p and τ_y are parallel; τ_y is fitted with μ_p held (here at
+    // the truth, so τ_y comes back to 1e-9).
+    let c = drives_of(
+        &pumped_log(bingham(0.015, 10.0), &[2.5e-3]),
+        &bingham(0.015, 3.0),
+    );
+    assert!(
+        c.confounded
+            .contains(&("plastic_viscosity".to_string(), "yield_point".to_string()))
+    );
+    assert!(c.parameter(ParameterKind::PlasticViscosity).is_none());
+    approx::assert_relative_eq!(
+        value(&c, ParameterKind::YieldPoint),
+        10.0,
+        max_relative = 1e-9
+    );
+    assert!(
+        c.warnings.iter().any(|w| w.contains("one flow")),
+        "{:?}",
+        c.warnings
+    );
+}
+
+#[test]
+fn turbulent_steady_states_are_left_out_of_the_mud_fit() {
+    // 8 L/s is turbulent in the 50 mm rods (Re ≈ 6000): those samples are dropped with a
+    // warning and μ_p, τ_y fitted to the laminar ones exactly.
+    let truth = bingham(0.015, 10.0);
+    let log = pumped_log(truth, &[2.0e-3, 3.0e-3, 8.0e-3]);
+    let c = drives_of(&log, &bingham(0.03, 5.0));
+    approx::assert_relative_eq!(
+        value(&c, ParameterKind::PlasticViscosity),
+        0.015,
+        max_relative = 1e-9
+    );
+    approx::assert_relative_eq!(
+        value(&c, ParameterKind::YieldPoint),
+        10.0,
+        max_relative = 1e-9
+    );
+    assert!(
+        c.warnings.iter().any(|w| w.contains("turbulent")),
+        "{:?}",
+        c.warnings
+    );
+    assert!(c.pressure_residuals.iter().all(|r| r.flow < 5e-3));
+    assert!(c.pressure_residuals.len() > 50);
+}
+
+#[test]
+fn channels_not_logged_or_a_power_law_mud_leave_their_parameters_out_with_a_warning() {
+    let mut log = pumped_log(LINEAR, &FLOWS);
+    log.pump_pressure = None;
+    log.mast_power = None;
+    let c = drives_of(&log, &LINEAR);
+    let names: Vec<String> = c.parameters.iter().map(|p| p.kind.name()).collect();
+    assert_eq!(names, ["rotary_efficiency"]);
+    assert!(
+        c.warnings
+            .iter()
+            .any(|w| w.contains("pump law is not fitted")),
+        "{:?}",
+        c.warnings
+    );
+    let power_law = PressureModel::Circuit {
+        fluid: Fluid {
+            density: 1100.0,
+            rheology: Rheology::PowerLaw {
+                consistency: 0.5,
+                flow_index: 0.6,
+            },
+        },
+        circuit: match bingham(0.015, 10.0) {
+            PressureModel::Circuit { circuit, .. } => circuit,
+            _ => unreachable!(),
+        },
+    };
+    let c = drives_of(&pumped_log(power_law, &FLOWS), &power_law);
+    assert!(c.pressure_model.is_none());
+    assert!(
+        c.warnings.iter().any(|w| w.contains("power-law")),
+        "{:?}",
+        c.warnings
+    );
+    assert_eq!(c.parameters.len(), 3);
+}
+
+#[test]
+fn the_drives_bootstrap_agrees_with_their_covariance_intervals() {
+    // 200 resamples of one noisy log, both pump laws: each percentile interval holds its estimate
+    // and is within 30 % of the covariance interval's width (as the cut's bootstrap test).
+    let noise = synthetic::Noise {
+        torque: 40.0,
+        force: 400.0,
+        pressure: 2e3,
+        power: 50.0,
+    };
+    for (truth, given) in [(LINEAR, LINEAR), (bingham(0.015, 10.0), bingham(0.03, 5.0))] {
+        let log = synthetic::noisy(&pumped_log(truth, &FLOWS), &noise, 42);
+        let seg = segment(&log, &Segmenter::default());
+        let c = calibrate_drives(&log, &seg, &given).unwrap();
+        assert_eq!(c.parameters.len(), 5);
+        let b = bootstrap_drives(&log, &seg, &given, &c, 200, 7).unwrap();
+        assert_bootstrap_agrees(&c.parameters, &b, 200);
+    }
+}
+
+#[test]
+fn a_pump_law_the_log_does_not_follow_is_reported_not_kept() {
+    // Pressure falling with the rods in the hole: the linear law's loss per metre comes out
+    // negative; reported with a warning and finite residuals (the fit's own line), no law kept.
+    let mut log = pumped_log(LINEAR, &FLOWS);
+    let p = log.pump_pressure.as_mut().unwrap();
+    for (p, s) in p.iter_mut().zip(&log.tool_position) {
+        if *p > 0.0 {
+            *p = 40e5 - 0.1e5 * s;
+        }
+    }
+    let c = drives_of(&log, &LINEAR);
+    approx::assert_relative_eq!(
+        value(&c, ParameterKind::PressurePerMetre),
+        -0.1e5,
+        max_relative = 1e-9
+    );
+    assert!(c.pressure_model.is_none());
+    assert!(!c.pressure_residuals.is_empty());
+    for r in &c.pressure_residuals {
+        approx::assert_relative_eq!(r.fitted_pressure, r.pressure, max_relative = 1e-9);
+    }
+    assert!(
+        c.warnings.iter().any(|w| w.contains("not physical")),
+        "{:?}",
+        c.warnings
+    );
+    assert!(
+        c.parameters
+            .iter()
+            .all(|p| p.value.is_finite() && p.low.is_finite())
+    );
 }

@@ -382,6 +382,18 @@ impl Consumers {
         self.rotary + self.mast + self.pump + self.traction + self.auxiliaries + self.drive_losses
     }
 
+    /// Electrical input of the rotary, mast and pump drives for these outputs, W: each output
+    /// over its drive's efficiency (`η_gb·η_m`, and the pump's output over `η_pump` already), as
+    /// the job draws it; with the traction, the auxiliaries and the traction drive's loss they
+    /// make up [`Consumers::total`].
+    pub fn drive_inputs(&self, rig: &Rig) -> DriveInputs {
+        DriveInputs {
+            rotary: self.rotary / drive_efficiency(&rig.rotary),
+            mast: self.mast / drive_efficiency(&rig.mast),
+            pump: self.pump / drive_efficiency(&rig.pump_drive),
+        }
+    }
+
     fn add_scaled(&mut self, other: &Consumers, k: f64) {
         self.rotary += k * other.rotary;
         self.mast += k * other.mast;
@@ -390,6 +402,17 @@ impl Consumers {
         self.auxiliaries += k * other.auxiliaries;
         self.drive_losses += k * other.drive_losses;
     }
+}
+
+/// The electrical input of the drives a rig's inverters log, W.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DriveInputs {
+    /// The rotary drive's.
+    pub rotary: f64,
+    /// The mast drive's.
+    pub mast: f64,
+    /// The pump drive's.
+    pub pump: f64,
 }
 
 /// One step of the power profile; the power holds over `[t, t + dt)`.
@@ -407,9 +430,11 @@ pub struct ProfileStep {
     pub tool_position: f64,
     /// Carriage position along the mast from its back end, m.
     pub mast_position: f64,
-    /// Tool speed, m/s (positive toward the rig).
+    /// Tool speed, m/s (positive toward the rig): the pass's advance, or on the dynamic string
+    /// the tool's own.
     pub axial_speed: f64,
-    /// Rotary speed, rad/s.
+    /// Rotary speed, rad/s: the pass's, or on the dynamic string the rotary's own (it slows
+    /// into a stall).
     pub rotary_speed: f64,
     /// Axial force at the rig, N (tension positive).
     pub rig_force: f64,
@@ -1086,7 +1111,8 @@ impl Job {
         seen.stalled = loads.stalled.clone();
         // The dynamic string replaces the rigid one's rotary and mast loads, and its stall the
         // envelope checks (its drives saturate instead of failing).
-        let (rig_torque, rotary_power, rig_force, mast_power) = match dynamic {
+        // Its speeds too: the rotary's and the tool's, which fall in a stall.
+        let (rig_torque, rotary_power, rig_force, mast_power, omega, v) = match dynamic {
             Some(stroke) => {
                 let sample = stroke.at(t);
                 seen.stalled = stroke.stall(t).or(seen
@@ -1097,6 +1123,8 @@ impl Job {
                     sample.rotary_power_w,
                     sample.mast_force_n,
                     sample.mast_force_n * sample.advance_m_s,
+                    sample.rotary_speed_rad_s,
+                    sample.advance_m_s.copysign(loads.v),
                 )
             }
             None => (
@@ -1104,6 +1132,8 @@ impl Job {
                 loads.rig.torque * loads.omega,
                 loads.rig.axial_force,
                 loads.rig.axial_force * loads.v,
+                loads.omega,
+                loads.v,
             ),
         };
         let power = self.stroke_power(rotary_power, mast_power, loads.flow, loads.pressure);
@@ -1115,8 +1145,8 @@ impl Job {
                 activity: Activity::Stroke,
                 tool_position: progress.tool,
                 mast_position: progress.carriage,
-                axial_speed: loads.v,
-                rotary_speed: loads.omega,
+                axial_speed: v,
+                rotary_speed: omega,
                 rig_force,
                 rig_torque,
                 pump_pressure: loads.pressure,

@@ -201,6 +201,31 @@ fn energy_bookkeeping_adds_up() {
     }
     // The pilot adds as many rods as the reaming removes.
     assert_eq!(r.phases[1].rods_handled, r.phases[3].rods_handled);
+    // Away from tracking, the drives' electrical inputs and the auxiliaries are the whole draw
+    // (1e-12), and each input is its output over the drive's efficiency.
+    let eta = |d: &crate::rig::Drive| d.gearbox.efficiency * d.motor_efficiency;
+    for s in r
+        .samples
+        .iter()
+        .filter(|s| s.activity != Activity::Tracking)
+    {
+        let d = s.power.drive_inputs(&j.rig);
+        assert_relative_eq!(
+            d.rotary + d.mast + d.pump + s.power.auxiliaries,
+            s.power.total(),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            d.rotary * eta(&j.rig.rotary),
+            s.power.rotary,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            d.pump * eta(&j.rig.pump_drive),
+            s.power.pump,
+            max_relative = 1e-12
+        );
+    }
 }
 
 struct Tank {
@@ -446,6 +471,29 @@ fn the_dynamic_string_reports_the_blockage() {
             assert!(why.to_string().contains("tool stalled"));
         }
         other => panic!("{other:?}"),
+    }
+    // The profile logs the string's own speeds: the rotary's torque stays within the drive's
+    // envelope at the speed it turns (1e-9), and the rotary's output is that torque times that
+    // speed (1e-12). (The crossing's dynamic job, where the rotary slows into the stall, is
+    // `the_crossings_dynamic_job_keeps_its_rotary_within_its_envelope` in the CLI's tests.)
+    let strokes: Vec<&ProfileStep> = r
+        .samples
+        .iter()
+        .filter(|s| s.activity == Activity::Stroke)
+        .collect();
+    for s in strokes {
+        let limit = j.rig.rotary.max_output_effort(s.rotary_speed);
+        assert!(
+            s.rig_torque <= limit * (1.0 + 1e-9),
+            "{} > {limit}",
+            s.rig_torque
+        );
+        assert_relative_eq!(
+            s.power.rotary,
+            (s.rig_torque * s.rotary_speed).max(0.0),
+            max_relative = 1e-12,
+            epsilon = 1e-9
+        );
     }
 }
 
