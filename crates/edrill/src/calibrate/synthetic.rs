@@ -90,8 +90,12 @@ pub fn ream_plan(length: f64, rod: f64, sample: f64, advance: f64, omega: f64) -
 }
 
 /// `plan` with the cutting steps of its `r`-th stroke at `points[r mod n]`'s advance speed (m/s,
-/// its sign kept) and rotary speed (rad/s), their durations changed to keep their lengths.
+/// its sign kept) and rotary speed (rad/s), their durations changed to keep their lengths; no
+/// points leave `plan` as it is.
 pub fn at_operating_points(plan: &mut [Step], points: &[(f64, f64)]) {
+    if points.is_empty() {
+        return;
+    }
     let mut stroke = 0;
     let mut was_cut = false;
     for st in plan.iter_mut() {
