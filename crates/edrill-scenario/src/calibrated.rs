@@ -101,7 +101,8 @@ fn remove(text: &str, table: &str, name: &str) -> String {
     text
 }
 
-/// Brackets a line opens less those it closes, outside its comment.
+/// Brackets a line opens less those it closes, outside its comment (brackets inside a string
+/// value count too: the rewritten scenario's validation catches what that would break).
 fn depth(line: &str) -> i32 {
     let code = line.split('#').next().unwrap_or("");
     code.matches('[').count() as i32 - code.matches(']').count() as i32

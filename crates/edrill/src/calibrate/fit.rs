@@ -1,6 +1,7 @@
 //! The weighted nonlinear least-squares fit of the wall friction `μ·β` and the cut's specific
-//! energy per layer, with argmin's Gauss–Newton, and the fit's covariance (see the module
-//! [`crate::calibrate`] for the model).
+//! energy per layer (or, with SE given, η_tool, one or at each operating point), with argmin's
+//! Gauss–Newton, the fit's covariance, and a residual bootstrap (see the module
+//! [`crate::calibrate`] for the model and what it leaves out).
 
 use super::DriveLog;
 use super::layers::{ChangePoints, find_layers};

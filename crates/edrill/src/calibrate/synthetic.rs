@@ -1,7 +1,8 @@
 //! Drive logs simulated by edrill's own models, for tests and examples of the calibration: a
 //! ream pulled rod by rod (off-bottom rotation, a stroke, a wiper trip, a rod connection), its
 //! rig loads from soft-string torque & drag and the paper's cut with known `μ·β` and `SE/η`,
-//! plus Gaussian noise of a stated σ (seeded, ChaCha8); [`with_drives`] adds the pump's flow and
+//! plus Gaussian noise of a stated σ (seeded, ChaCha8); [`at_operating_points`] sets each
+//! stroke's speeds from a list of set points; [`with_drives`] adds the pump's flow and
 //! pressure under a pump law and each drive's electrical power at known efficiencies, and
 //! [`noisy`] the noise of every logged load.
 
