@@ -8,22 +8,29 @@ use common::edrill;
 use serde_json::{Value, json};
 use std::path::PathBuf;
 
-const EXAMPLES: [&str; 6] = [
+const EXAMPLES: [&str; 7] = [
     "reference",
+    "crossing",
     "pilot",
     "sections-3d",
     "survey",
     "reaming-200m",
     "blockage",
 ];
-const COMMANDS: [&str; 6] = [
+const COMMANDS: [&str; 10] = [
     "run",
     "torque-drag",
     "track",
     "envelope",
     "battery",
     "torsion",
+    "compare",
+    "plan",
+    "pullback",
+    "frac-out",
 ];
+/// The exploration commands on their embedded spec files.
+const SPECS: [(&str, &str); 2] = [("sweep", "sweep"), ("optimize", "optimize")];
 
 fn golden_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
@@ -33,12 +40,24 @@ fn golden_dir() -> PathBuf {
 fn outcome(command: &str, file: &str) -> Value {
     let out = edrill(&[command, file, "--json"]);
     if out.status.success() {
-        serde_json::from_slice(&out.stdout).expect("valid JSON")
+        let mut v: Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
+        scrub(&mut v, file);
+        v
     } else {
         let err = String::from_utf8_lossy(&out.stderr);
         let line = err.lines().find(|l| l.starts_with("error")).unwrap_or("");
         // The temporary file's path is not part of the outcome.
         json!({ "exit": out.status.code(), "error": line.replace(file, "FILE") })
+    }
+}
+
+/// The file's path is not part of the outcome: `FILE` wherever a string holds it.
+fn scrub(v: &mut Value, file: &str) {
+    match v {
+        Value::String(s) if s.contains(file) => *s = s.replace(file, "FILE"),
+        Value::Array(a) => a.iter_mut().for_each(|x| scrub(x, file)),
+        Value::Object(o) => o.values_mut().for_each(|x| scrub(x, file)),
+        _ => {}
     }
 }
 
@@ -75,11 +94,17 @@ fn every_command_on_every_example_matches_its_golden_output() {
     std::fs::create_dir_all(&dir).unwrap();
     let bless = std::env::var_os("EDRILL_BLESS").is_some();
     let mut failures = Vec::new();
+    let mut cases = Vec::new();
     for example in EXAMPLES {
         let text = edrill(&["example", example]).stdout;
         let file = dir.join(format!("{example}.toml"));
         std::fs::write(&file, text).unwrap();
-        for command in COMMANDS {
+        cases.extend(COMMANDS.map(|c| (example, c, file.clone())));
+    }
+    let specs = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    cases.extend(SPECS.map(|(c, spec)| (spec, c, specs.join(format!("{spec}.toml")))));
+    {
+        for (example, command, file) in cases {
             let got = outcome(command, file.to_str().unwrap());
             let golden = golden_dir().join(format!("{example}.{command}.json"));
             if bless {
