@@ -433,6 +433,13 @@ pub const PHASE_KINDS: [PhaseKind; 6] = [
 ];
 
 impl JobFigures {
+    /// Whether the job is feasible for an optimisation: it finished (no limit stopped it, the
+    /// pack did not run out) and no drive or pump went past its limit.
+    pub fn feasible(&self) -> bool {
+        let u = &self.limit_use;
+        self.finished && u.rotary <= 1.0 && u.mast <= 1.0 && u.pump <= 1.0
+    }
+
     /// The figures of `result`, the simulation of `job`.
     pub fn of(job: &Job, result: &JobResult) -> Self {
         let mut limit_use = LimitUse::default();

@@ -371,7 +371,8 @@ pub struct FracRow {
     pub allowable_pressure_pa: Option<f64>,
     /// Annular pressure of the phase at the station, Pa (gauge).
     pub annular_pressure_pa: f64,
-    /// `allowable/annular` (`None` where either is missing or the annular pressure is nil).
+    /// `allowable/annular` (`None` where either is missing or the annular pressure is below
+    /// [`NIL_ANNULAR_PRESSURE`]).
     pub safety_factor: Option<f64>,
 }
 
@@ -386,7 +387,15 @@ pub struct PhaseSummary {
     pub at_s_m: Option<f64>,
     /// Below the required factor.
     pub below_required: bool,
+    /// Why the phase has no factor where that is not the method's reach: `"no annular
+    /// pressure"` when nothing flows (every station below [`NIL_ANNULAR_PRESSURE`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<&'static str>,
 }
+
+/// An annular pressure below this is taken as none (nothing flows), Pa: a factor of safety
+/// against it would only measure rounding.
+pub const NIL_ANNULAR_PRESSURE: f64 = 1.0;
 
 /// The frac-out check.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -456,7 +465,9 @@ pub fn frac_out(
                 })
             });
             let allowable = allowable.flatten();
-            let factor = allowable.filter(|_| p > 0.0).map(|a| a / p);
+            let factor = allowable
+                .filter(|_| p >= NIL_ANNULAR_PRESSURE)
+                .map(|a| a / p);
             if let Some(f) = factor
                 && min.is_none_or(|(m, _)| f < m)
             {
@@ -476,6 +487,8 @@ pub fn frac_out(
             min_safety_factor: min.map(|m| m.0),
             at_s_m: min.map(|m| m.1),
             below_required: min.is_some_and(|m| m.0 < required_safety_factor),
+            note: (phase.annular.iter().all(|&p| p < NIL_ANNULAR_PRESSURE))
+                .then_some("no annular pressure"),
         });
     }
     let worst = summaries
@@ -821,6 +834,38 @@ mod tests {
         assert_eq!(r.min_phase.as_deref(), Some("ream"));
         assert_eq!(r.min_at_s_m, Some(50.0));
         assert!(!r.phases[0].below_required && r.phases[1].below_required);
+    }
+
+    #[test]
+    fn a_phase_where_nothing_flows_has_no_factor_and_says_so() {
+        // A rounding-level annular pressure (1e-10 Pa) gave a factor near 10¹⁵; below 1 Pa
+        // there is no factor and the phase says "no annular pressure". At 1 Pa the factor is
+        // the hand limit over 1 Pa (385 227.3 Pa, relative 1e-6).
+        let soil = SoilProfile {
+            layers: vec![clay()],
+            groundwater_depth: 50.0,
+        };
+        let stations = [FracStation {
+            s: 50.0,
+            cover: 6.0,
+        }];
+        let phase = |annular: f64| PhasePressures {
+            name: "pullback".into(),
+            hole_radius: 0.1,
+            annular: vec![annular],
+        };
+        let r = frac_out(&soil, &stations, &[phase(1e-10), phase(1.0)], 2.0).unwrap();
+        assert_eq!(r.stations[0].safety_factor, None);
+        assert!(r.stations[0].allowable_pressure_pa.is_some());
+        assert_eq!(r.phases[0].min_safety_factor, None);
+        assert_eq!(r.phases[0].note, Some("no annular pressure"));
+        assert!(!r.phases[0].below_required);
+        assert_relative_eq!(
+            r.phases[1].min_safety_factor.unwrap(),
+            385_227.3,
+            max_relative = 1e-6
+        );
+        assert_eq!(r.phases[1].note, None);
     }
 
     #[test]

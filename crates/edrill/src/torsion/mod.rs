@@ -177,6 +177,18 @@ pub enum TorsionError {
         /// Which drive ("rotary" or "mast").
         drive: &'static str,
     },
+    /// No steady operating point was found for the linear stability analysis.
+    #[error(
+        "no steady operating point for the stability analysis: {cause} (largest residual {residual:.3e} 1/s: a state's rate of change over its scale)"
+    )]
+    SteadyState {
+        /// What failed in the Newton solve.
+        cause: String,
+        /// The largest residual of the steady equations at the last iterate, 1/s: a state's
+        /// rate of change over its scale (its absolute over its relative tolerance; ∞ when not
+        /// finite).
+        residual: f64,
+    },
     /// The ODE solver failed or the state became non-finite.
     #[error("the solver failed at t = {time:.6} s: {cause}")]
     Solver {

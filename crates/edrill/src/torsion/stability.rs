@@ -53,10 +53,14 @@ pub struct OperatingPoint {
 /// Newton iterations allowed for the operating point.
 const NEWTON_ITERATIONS: usize = 60;
 
-fn not_found(cause: impl Into<String>) -> TorsionError {
-    TorsionError::Solver {
-        time: f64::INFINITY,
-        cause: format!("steady operating point: {}", cause.into()),
+fn not_found(cause: impl Into<String>, residual: f64) -> TorsionError {
+    TorsionError::SteadyState {
+        cause: cause.into(),
+        residual: if residual.is_finite() {
+            residual
+        } else {
+            f64::INFINITY
+        },
     }
 }
 
@@ -197,16 +201,20 @@ pub fn operating_point(input: &TorsionInput) -> Result<OperatingPoint, TorsionEr
     }
 
     let mut converged = false;
+    let mut residual = f64::INFINITY;
     for _ in 0..NEWTON_ITERATIONS {
         let f = reduced.residual(&y, &mut work);
+        residual = (reduced.active.iter().zip(f.iter()))
+            .map(|(&i, r)| (r / reduced.scale[i].max(f64::MIN_POSITIVE)).abs())
+            .fold(0.0, f64::max);
         if f.iter().any(|a| !a.is_finite()) {
-            return Err(not_found("the residual became non-finite"));
+            return Err(not_found("the residual became non-finite", f64::INFINITY));
         }
         let jac = reduced.jacobian(&y);
         let step = jac
             .lu()
             .solve(&(-f))
-            .ok_or_else(|| not_found("singular Jacobian"))?;
+            .ok_or_else(|| not_found("singular Jacobian", residual))?;
         let mut small = true;
         for (k, &i) in reduced.active.iter().enumerate() {
             if step[k].abs() > 1e-11 * y[i].abs().max(reduced.scale[i]) {
@@ -220,9 +228,10 @@ pub fn operating_point(input: &TorsionInput) -> Result<OperatingPoint, TorsionEr
         }
     }
     if !converged {
-        return Err(not_found(format!(
-            "Newton did not converge in {NEWTON_ITERATIONS} iterations"
-        )));
+        return Err(not_found(
+            format!("Newton did not converge in {NEWTON_ITERATIONS} iterations"),
+            residual,
+        ));
     }
     let jacobian = reduced.jacobian(&y);
     let eigenvalues: Vec<Complex<f64>> = jacobian.complex_eigenvalues().iter().copied().collect();
@@ -230,13 +239,13 @@ pub fn operating_point(input: &TorsionInput) -> Result<OperatingPoint, TorsionEr
         .iter()
         .any(|e| !e.re.is_finite() || !e.im.is_finite())
     {
-        return Err(not_found("non-finite eigenvalue"));
+        return Err(not_found("non-finite eigenvalue", residual));
     }
     let least = eigenvalues
         .iter()
         .copied()
         .max_by(|a, b| a.re.total_cmp(&b.re))
-        .ok_or_else(|| not_found("no state feeds back"))?;
+        .ok_or_else(|| not_found("no state feeds back", residual))?;
     let stability = Stability {
         stable: least.re < 0.0,
         growth_rate_per_s: least.re,
