@@ -33,6 +33,20 @@ pub enum ModelInputError {
     /// The bore cannot be cut into stations.
     #[error(transparent)]
     Bore(#[from] BoreError),
+    /// The frac-out check needs the soil as layers.
+    #[error("the frac-out check needs the soil as [[soil.layers]] (see `edrill example`)")]
+    NoSoilLayers,
+    /// The frac-out check needs the job's phases.
+    #[error(
+        "the frac-out check needs a [job]: its pilot, reams and pullback give the flows and holes"
+    )]
+    NoJob,
+    /// The rod-by-rod plan refused the bore.
+    #[error(transparent)]
+    Plan(#[from] edrill::bore::plan::PlanError),
+    /// The frac-out model refused the job's phases.
+    #[error(transparent)]
+    FracOut(#[from] edrill::fracout::FracOutError),
 }
 
 impl Scenario {
@@ -199,15 +213,10 @@ impl Scenario {
 
     /// The frac-out check's stations (about every `bore.step`, with the cover below the
     /// ground profile) and the annular pressures of every phase of the job.
-    pub fn frac_out_inputs(&self) -> Result<FracOutInputs, String> {
-        let spec =
-            self.crossing.frac_out.as_ref().ok_or(
-                "the frac-out check needs the soil as [[soil.layers]] (see `edrill example`)",
-            )?;
-        let job = self.job.as_ref().ok_or(
-            "the frac-out check needs a [job]: its pilot, reams and pullback give the flows and holes",
-        )?;
-        let plan = edrill::bore::plan::plan(&self.plan_input()).map_err(|e| e.to_string())?;
+    pub fn frac_out_inputs(&self) -> Result<FracOutInputs, ModelInputError> {
+        let spec = (self.crossing.frac_out.as_ref()).ok_or(ModelInputError::NoSoilLayers)?;
+        let job = self.job.as_ref().ok_or(ModelInputError::NoJob)?;
+        let plan = edrill::bore::plan::plan(&self.plan_input())?;
         let stations = edrill::fracout::stations_from_plan(&plan, self.bore.step);
         edrill::fracout::job_phases(&JobCheckInput {
             phases: &job.phases,
@@ -221,7 +230,7 @@ impl Scenario {
             positions: spec.positions,
             stations: &stations,
         })
-        .map_err(|e| e.to_string())
+        .map_err(ModelInputError::from)
     }
 
     /// The rod-by-rod plan's input: the bore, the rods, `[crossing]`.

@@ -11,7 +11,10 @@
 //!   `torsion`, `tracks`, `crossing`, `compare`): each validates its section into a spec;
 //! - `convert`: every conversion of a [`Scenario`] into the model library's inputs.
 //!
+//! - `scenario`: the validated [`Scenario`] and [`load`]/[`parse_str`].
+//!
 //! This crate reads the scenario file and the files it names; the model library never does.
+//! This file only declares and re-exports.
 
 pub mod battery;
 pub mod calibrated;
@@ -29,153 +32,20 @@ pub mod optimize;
 pub mod power;
 mod raw;
 mod resolve;
+mod scenario;
 pub mod sweep;
 mod text;
 pub mod torsion;
 pub mod tracks;
 
 pub use battery::BatterySpec;
+pub use convert::ModelInputError;
 pub use error::{ScenarioError, Source};
 pub use examples::{DEFAULT_EXAMPLE, EXAMPLES, Example, example};
+pub(crate) use scenario::read_text;
+pub use scenario::{Bore, Motion, OperatingPoint, Scenario, load, parse_str};
 pub use text::{Q, QuantityText, Sign};
 pub use torsion::TorsionSpec;
-
-use edrill::bore::{BorePath, DesignSolution, HddDesign};
-use edrill::string::DrillString;
-use std::path::Path;
-
-/// A validated job description, SI throughout.
-#[derive(Debug, Clone)]
-pub struct Scenario {
-    /// The scenario's name.
-    pub name: String,
-    /// What it describes, in words.
-    pub description: Option<String>,
-    /// Rods, drilling fluid and wall friction: the one string description every model takes.
-    pub string: DrillString,
-    /// The bore path.
-    pub bore: Bore,
-    /// The soil along the bore (a library preset or a given specific energy).
-    pub soil: Option<edrill::soils::Soil>,
-    /// How every cut divides its power between torque and thrust (`[cutting]`; the paper's law
-    /// when absent).
-    pub cutting: edrill::cutting::CuttingLaw,
-    /// The rig's drives and pump (`[drives]`, `[pump]`; the reference rig where absent).
-    pub rig: power::RigSpec,
-    /// The operation `torque-drag`, `envelope` and `torsion` look at.
-    pub operation: OperatingPoint,
-    /// The undercarriage, its soil and a manoeuvre (`[tracks]`), when given.
-    pub tracks: Option<tracks::TracksSpec>,
-    /// Tool, pump, drives and envelope sweep, when the scenario has a `[tool]`.
-    pub power: Option<power::PowerSpec>,
-    /// The `[battery]` section (the paper's assumptions when absent).
-    pub battery: BatterySpec,
-    /// The `[compare]` section: the diesel-hydraulic rig and the grid (defaults when absent).
-    pub compare: compare::CompareSpec,
-    /// The `[torsion]` section (`edrill torsion`; the paper case's values when absent).
-    pub torsion: TorsionSpec,
-    /// The design check's site (`[crossing]`): ground, utilities.
-    pub crossing: crossing::CrossingSpec,
-    /// The whole job, when the scenario describes one.
-    pub job: Option<job::JobSpec>,
-    /// Things worth a look that do not stop the run (e.g. bends tighter than the rods allow).
-    pub warnings: Vec<String>,
-}
-
-#[derive(Debug, Clone)]
-pub struct Bore {
-    pub path: BorePath,
-    /// The design and its five pieces, when the bore was given as an HDD design.
-    pub design: Option<(HddDesign, DesignSolution)>,
-    /// Longest torque & drag element, m.
-    pub step: f64,
-}
-
-/// Direction of the string's axial motion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Motion {
-    /// Pushed into the hole (pilot bore).
-    Push,
-    /// Pulled toward the rig (reaming, pullback).
-    Pull,
-    /// Turning in place.
-    Rotate,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct OperatingPoint {
-    pub motion: Motion,
-    /// Measured length of the tool from the entry, m.
-    pub tool_position: f64,
-    /// Axial force at the tool, N (tension positive).
-    pub tool_force: f64,
-    /// Torque at the tool, N·m.
-    pub tool_torque: f64,
-    /// Tool speed along the bore, m/s (magnitude; the motion gives the direction).
-    pub advance: f64,
-    /// rad/s
-    pub rotary_speed: f64,
-}
-
-impl OperatingPoint {
-    /// Axial speed in edrill's sign: positive toward the rig.
-    pub fn axial_speed(&self) -> f64 {
-        match self.motion {
-            Motion::Push => -self.advance,
-            Motion::Pull => self.advance,
-            Motion::Rotate => 0.0,
-        }
-    }
-}
-
-/// Parse a scenario's text. `name` is used in messages; `base_dir` resolves files it names.
-pub fn parse_str(
-    name: &str,
-    text: &str,
-    base_dir: Option<&Path>,
-) -> Result<Scenario, ScenarioError> {
-    let src = Source { name, text };
-    let raw: raw::RawScenario = toml::from_str(text).map_err(|e| src.from_toml(&e))?;
-    resolve::scenario(&src, raw, base_dir)
-}
-
-/// Read and validate a scenario file.
-pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-    let (name, text) = read_text(path)?;
-    parse_str(&name, &text, path.parent())
-}
-
-/// A scenario's, sweep's or optimisation's file, whole and bounded: (name, text).
-pub(crate) fn read_text(path: &Path) -> Result<(String, String), ScenarioError> {
-    let name = path.display().to_string();
-    let whole = |message: String| ScenarioError {
-        file: name.clone(),
-        line: 0,
-        column: 0,
-        field: String::new(),
-        message,
-    };
-    let bytes = limits::read_bounded(path)
-        .map_err(|e| whole(format!("cannot read the file: {e}")))?
-        .map_err(|max| {
-            whole(format!(
-                "the file is larger than {} MiB: a scenario is a short text (data belong in the                  survey or map files it names)",
-                max >> 20
-            ))
-        })?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-        let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
-        let column = valid.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-        ScenarioError {
-            line,
-            column,
-            ..whole("the file is not UTF-8 text: an invalid byte here".into())
-        }
-    })?;
-    Ok((name, text))
-}
 
 #[cfg(test)]
 mod tests;
