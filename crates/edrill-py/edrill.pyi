@@ -50,6 +50,8 @@ class JobResult(TypedDict):
     peak_power (W), max_hourly_energy (J), energy_by_consumer (J), rods_handled."""
     dynamic_strokes: Optional[dict[str, Any]]
     """With the dynamic string: strokes, oscillating, worst_severity, worst_at_m."""
+    warnings: list[str]
+    """What `edrill run` warns of: the scenario's and the frac-out check's."""
     series: dict[str, Any]
     """The power profile, one entry per step: t_s, dt_s, tool_position_m, mast_position_m,
     axial_speed_m_per_s, rotary_speed_rad_per_s, rig_force_n, rig_torque_nm,
@@ -130,3 +132,47 @@ def examples() -> list[str]:
 
 def example_text(name: str) -> str:
     """The TOML text of an embedded example, to edit and `parse`."""
+
+ScenarioLike = Union[Scenario, str, os.PathLike[str]]
+"""A `Scenario`, an embedded example's name, a path to a TOML file, or TOML text."""
+
+def run(scenario: ScenarioLike) -> dict[str, Any]:
+    """The whole job: what `edrill run --json` prints."""
+
+def torque_drag(scenario: ScenarioLike) -> dict[str, Any]:
+    """Torque & drag of the scenario's operation: what `edrill torque-drag --json` prints."""
+
+def track(scenario: ScenarioLike, manoeuvre: Optional[str] = None) -> dict[str, Any]:
+    """The undercarriage and a manoeuvre: what `edrill track --json` prints."""
+
+def envelope(
+    scenario: ScenarioLike,
+    thrust: Optional[list[str]] = None,
+    length: Optional[list[str]] = None,
+) -> dict[str, Any]:
+    """The operating envelope: what `edrill envelope --json` prints; quantities as text."""
+
+def battery(
+    scenario: ScenarioLike,
+    mean_load: Optional[str] = None,
+    season: Optional[int] = None,
+    rest_days: int = 1,
+    end_of_life: float = 0.8,
+    site_supply: Optional[str] = None,
+) -> dict[str, Any]:
+    """The battery tables: what `edrill battery --json` prints, with its options."""
+
+def compare(scenario: ScenarioLike) -> dict[str, Any]:
+    """The electric rig against a diesel one: what `edrill compare --json` prints."""
+
+def torsion(scenario: ScenarioLike) -> dict[str, Any]:
+    """The torsional string: what `edrill torsion --json` prints."""
+
+def plan(scenario: ScenarioLike) -> dict[str, Any]:
+    """The rod-by-rod plan: what `edrill plan --json` prints."""
+
+def pullback(scenario: ScenarioLike) -> dict[str, Any]:
+    """The pullback by ASTM F1962: what `edrill pullback --json` prints."""
+
+def frac_out(scenario: ScenarioLike) -> dict[str, Any]:
+    """The frac-out check: what `edrill frac-out --json` prints."""

@@ -121,3 +121,40 @@ fn run_writes_its_outputs() {
     let header = std::fs::read_to_string(dir.join("power.csv")).unwrap();
     assert!(header.starts_with("t_s,phase,activity,tool_position_m,mast_position_m"));
 }
+
+#[test]
+fn every_command_s_help_has_an_example_that_names_the_command() {
+    let commands = [
+        "check",
+        "example",
+        "run",
+        "torque-drag",
+        "track",
+        "envelope",
+        "battery",
+        "compare",
+        "torsion",
+        "plan",
+        "pullback",
+        "sweep",
+        "optimize",
+        "frac-out",
+        "calibrate",
+        "calibrations",
+        "report",
+    ];
+    for command in commands {
+        let out = common::edrill(&[command, "--help"]);
+        assert!(out.status.success(), "{command} --help");
+        let help = String::from_utf8_lossy(&out.stdout);
+        let examples = help
+            .split_once("Examples:")
+            .unwrap_or_else(|| panic!("{command} --help has no example:\n{help}"))
+            .1;
+        assert!(
+            examples.contains(&format!("edrill {command}"))
+                || (command == "run" && examples.contains("edrill\n")),
+            "{command}: {examples}"
+        );
+    }
+}

@@ -9,14 +9,17 @@
 //! `edrill.ModelError` with its causes. A job runs without the GIL and stops on Ctrl-C
 //! (`KeyboardInterrupt`), checking for signals every 50 ms.
 //!
-//! The physics is the `edrill` crate's and file reading `edrill-scenario`'s; this crate only
-//! converts. Left out: the torsion tool, sweeps and optimisation, the design check, the tracks.
+//! Module functions named by the commands (`run`, `torque_drag`, `track`, `envelope`,
+//! `battery`, `compare`, `torsion`, `plan`, `pullback`, `frac_out`) return what the command's
+//! `--json` prints, from the same study API (`edrill-study`) the command line calls.
+//!
+//! The physics is the `edrill` crate's, file reading `edrill-scenario`'s and the commands'
+//! reports `edrill-study`'s; this crate only converts. Left out: sweeps, optimisation and
+//! calibration.
 
-use edrill::battery::{
-    AutonomyTable, SocCounter, autonomy_table_for_job, autonomy_table_for_mean_load,
-};
-use edrill::friction::torque_drag;
-use edrill::mission::{Job, JobResult, MissionError};
+use edrill::battery::{AutonomyTable, autonomy_table_for_job, autonomy_table_for_mean_load};
+use edrill::mission::JobResult;
+use edrill_study::{Progress, Study};
 use numpy::{PyArray1, PyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
@@ -82,14 +85,26 @@ fn array<'py>(py: Python<'py>, values: impl Iterator<Item = f64>) -> Bound<'py, 
     PyArray1::from_vec(py, values.collect())
 }
 
-/// Runs `job` without the GIL, stopping it with `KeyboardInterrupt` (or whatever a signal
-/// handler raised) when a signal arrives.
-fn run_job(py: Python<'_>, job: &Job, pack: Option<&mut SocCounter>) -> PyResult<JobResult> {
+/// A study's refusal as Python's: a scenario's as `ScenarioError` (located), a bad option
+/// as `ValueError`, a model's as `ModelError`.
+fn study_error(py: Python<'_>, e: edrill_study::Error) -> PyErr {
+    match e {
+        edrill_study::Error::Scenario(e) => scenario_error(py, e),
+        e @ edrill_study::Error::Invalid { .. } => PyValueError::new_err(e.to_string()),
+        e => model_error(&e),
+    }
+}
+
+/// Runs `work` on the study without the GIL, stopping it with `KeyboardInterrupt` (or whatever
+/// a signal handler raised) when a signal arrives.
+fn detached<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&mut dyn Progress) -> edrill_study::Result<T> + Send,
+) -> PyResult<T> {
     let (result, raised) = py.detach(|| {
         let mut raised: Option<PyErr> = None;
         let mut last = Instant::now();
-        let source = pack.map(|p| p as &mut dyn edrill::mission::EnergySource);
-        let result = job.simulate_observed(source, &mut |_| {
+        let result = work(&mut |_| {
             if last.elapsed() < SIGNAL_CHECK {
                 return ControlFlow::Continue(());
             }
@@ -105,8 +120,8 @@ fn run_job(py: Python<'_>, job: &Job, pack: Option<&mut SocCounter>) -> PyResult
         (result, raised)
     });
     match (result, raised) {
-        (Err(MissionError::Cancelled { .. }), Some(e)) => Err(e),
-        (result, _) => result.map_err(|e| model_error(&e)),
+        (Err(_), Some(e)) => Err(e),
+        (result, _) => result.map_err(|e| study_error(py, e)),
     }
 }
 
@@ -139,7 +154,13 @@ fn non_negative_list(name: &str, values: Vec<f64>) -> PyResult<Vec<f64>> {
 /// A validated scenario (SI throughout).
 #[pyclass(frozen, name = "Scenario", module = "edrill")]
 struct PyScenario {
-    inner: edrill_scenario::Scenario,
+    study: Study,
+}
+
+impl PyScenario {
+    fn inner(&self) -> &edrill_scenario::Scenario {
+        self.study.scenario()
+    }
 }
 
 #[pymethods]
@@ -147,40 +168,43 @@ impl PyScenario {
     /// The scenario's name (the file's path for a file).
     #[getter]
     fn name(&self) -> &str {
-        &self.inner.name
+        &self.inner().name
     }
 
     /// What it describes, in words.
     #[getter]
     fn description(&self) -> Option<&str> {
-        self.inner.description.as_deref()
+        self.inner().description.as_deref()
     }
 
     /// Things worth a look that do not stop a run.
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.inner.warnings.clone()
+        self.study
+            .warnings()
+            .iter()
+            .map(|w| w.to_string())
+            .collect()
     }
 
     /// Whether the scenario describes a whole job (`[job]`).
     #[getter]
     fn has_job(&self) -> bool {
-        self.inner.job.is_some()
+        self.inner().job.is_some()
     }
 
     fn __repr__(&self) -> String {
-        format!("<edrill.Scenario {:?}>", self.inner.name)
+        format!("<edrill.Scenario {:?}>", self.inner().name)
     }
 
     /// The whole job on the scenario's battery (as `edrill run`): ending, totals, energy by
-    /// consumer, phases, and the power profile as arrays in `series`.
+    /// consumer, phases, the power profile as arrays in `series`, and the warnings `edrill run`
+    /// prints (the scenario's and the frac-out check's).
     fn job<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = &self.inner;
-        let job = s.job().ok_or_else(|| {
-            ModelError::new_err(format!("{}: the scenario has no [job] section", s.name))
-        })?;
-        let mut pack = s.battery().map_err(|e| model_error(&e))?;
-        let r = run_job(py, &job, Some(&mut pack))?;
+        let s = self.inner();
+        let study = &self.study;
+        let ran = detached(py, |p| study.run(p))?;
+        let r = &ran.result;
         let d = PyDict::new(py);
         d.set_item("scenario", &s.name)?;
         d.set_item("ending", to_py(py, &r.ending)?)?;
@@ -195,7 +219,8 @@ impl PyScenario {
         d.set_item("lowest_state_of_charge", r.lowest_state_of_charge())?;
         d.set_item("phases", to_py(py, &r.phases)?)?;
         d.set_item("dynamic_strokes", to_py(py, &r.dynamic_strokes)?)?;
-        d.set_item("series", series(py, &r)?)?;
+        d.set_item("series", series(py, r)?)?;
+        d.set_item("warnings", to_py(py, &ran.report.warnings)?)?;
         Ok(d)
     }
 
@@ -203,15 +228,19 @@ impl PyScenario {
     /// and, per station from the rig to the tool, arrays of `s_m`, `axial_force_n` (tension +),
     /// `torque_nm` and `normal_force_n_per_m`.
     fn torque_drag<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = &self.inner;
-        let geometry = s.string_geometry().map_err(|e| model_error(&e))?;
-        let input = s.torque_drag_input();
-        let td = torque_drag(&geometry, &input);
+        let td = self.study.torque_drag().map_err(|e| study_error(py, e))?;
         let d = PyDict::new(py);
-        d.set_item("scenario", &s.name)?;
-        d.set_item("model", to_py(py, &input.string.model)?)?;
-        d.set_item("string_length_m", geometry.length())?;
-        d.set_item("rig", to_py(py, &td.rig)?)?;
+        d.set_item("scenario", &td.scenario)?;
+        d.set_item("model", to_py(py, &td.model)?)?;
+        d.set_item("string_length_m", td.string_length_m)?;
+        let rig = PyDict::new(py);
+        rig.set_item("axial_force", td.rig_axial_force_n)?;
+        rig.set_item("torque", td.rig_torque_nm)?;
+        rig.set_item("drag_force", td.rig_drag_force_n)?;
+        rig.set_item("friction_torque", td.rig_friction_torque_nm)?;
+        rig.set_item("friction_power_mast", td.friction_power_mast_w)?;
+        rig.set_item("friction_power_rotary", td.friction_power_rotary_w)?;
+        d.set_item("rig", rig)?;
         let st = &td.stations;
         let stations = PyDict::new(py);
         stations.set_item("s_m", array(py, st.iter().map(|x| x.s_m)))?;
@@ -239,7 +268,7 @@ impl PyScenario {
         thrusts: Option<Vec<f64>>,
         lengths: Option<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyList>> {
-        let s = &self.inner;
+        let s = self.inner();
         let set_thrust = s.power.as_ref().is_some_and(|p| p.law.uses_set_thrust());
         if thrusts.is_some() && !set_thrust {
             return Err(PyValueError::new_err(
@@ -313,14 +342,16 @@ impl PyScenario {
         py: Python<'py>,
         mean_load_w: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let s = &self.inner;
+        let s = self.inner();
         let spec = &s.battery;
         let mean_load = mean_load_w
             .map(|w| positive("mean_load_w", w))
             .transpose()?;
         let (basis, table): (&str, AutonomyTable) = match (mean_load, s.job()) {
-            (None, Some(job)) => {
-                let r = run_job(py, &job, None)?;
+            (None, Some(_)) => {
+                let study = &self.study;
+                let r = detached(py, |p| study.job_on_unlimited_supply(p))?
+                    .expect("the scenario has a job");
                 let samples = r.power_samples();
                 let table = autonomy_table_for_job(
                     &spec.pack,
@@ -408,9 +439,9 @@ fn series<'py>(py: Python<'py>, r: &JobResult) -> PyResult<Bound<'py, PyDict>> {
 /// Read and validate a scenario file (TOML; the files it names are found beside it).
 #[pyfunction]
 fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyScenario> {
-    edrill_scenario::load(&path)
-        .map(|inner| PyScenario { inner })
-        .map_err(|e| scenario_error(py, e))
+    Study::load(&path)
+        .map(|study| PyScenario { study })
+        .map_err(|e| study_error(py, e))
 }
 
 /// Validate a scenario given as TOML text; `name` is used in messages, `base_dir` resolves the
@@ -423,9 +454,9 @@ fn parse(
     name: &str,
     base_dir: Option<PathBuf>,
 ) -> PyResult<PyScenario> {
-    edrill_scenario::parse_str(name, text, base_dir.as_deref())
-        .map(|inner| PyScenario { inner })
-        .map_err(|e| scenario_error(py, e))
+    Study::parse(name, text, base_dir.as_deref())
+        .map(|study| PyScenario { study })
+        .map_err(|e| study_error(py, e))
 }
 
 /// An embedded example scenario by name (`examples()` lists them; default: the reference job).
@@ -456,6 +487,143 @@ fn example_text(name: &str) -> PyResult<&'static str> {
         .ok_or_else(|| PyValueError::new_err(format!("no embedded example {name:?}")))
 }
 
+/// The study a command's `scenario` argument names: a `Scenario`, an embedded example's name,
+/// a path (`str` or `pathlib.Path`) to a TOML file, or TOML text (a `str` with a newline).
+fn study_of(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<Study> {
+    if let Ok(s) = scenario.cast::<PyScenario>() {
+        return Ok(s.get().study.clone());
+    }
+    let text: String = match scenario.extract::<String>() {
+        Ok(text) => text,
+        Err(_) => {
+            let path: PathBuf = scenario.extract().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err(
+                    "scenario: expected an edrill.Scenario, an example's name, a path or TOML text",
+                )
+            })?;
+            return Study::load(&path).map_err(|e| study_error(py, e));
+        }
+    };
+    let made = if edrill_scenario::example(&text).is_some() {
+        Study::example(&text)
+    } else if text.contains('\n') {
+        Study::parse("<string>", &text, None)
+    } else {
+        Study::load(std::path::Path::new(&text))
+    };
+    made.map_err(|e| study_error(py, e))
+}
+
+/// The whole job (`edrill run --json`).
+#[pyfunction]
+fn run<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    let ran = detached(py, |p| study.run(p))?;
+    to_py(py, &ran.report)
+}
+
+/// Soft-string torque & drag of the scenario's `[operation]` (`edrill torque-drag --json`).
+#[pyfunction]
+fn torque_drag<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    to_py(py, &study.torque_drag().map_err(|e| study_error(py, e))?)
+}
+
+/// The tracked undercarriage and a manoeuvre (`edrill track --json`).
+#[pyfunction]
+#[pyo3(signature = (scenario, manoeuvre=None))]
+fn track<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    manoeuvre: Option<&str>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    to_py(
+        py,
+        &study
+            .track(manoeuvre)
+            .map_err(|e| study_error(py, e))?
+            .report,
+    )
+}
+
+/// The operating envelope (`edrill envelope --json`); `thrust` and `length` as quantities
+/// (`["20 kN"]`), default the scenario's `[envelope]`.
+#[pyfunction]
+#[pyo3(signature = (scenario, thrust=None, length=None))]
+fn envelope<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    thrust: Option<Vec<String>>,
+    length: Option<Vec<String>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    let (thrust, length) = (thrust.unwrap_or_default(), length.unwrap_or_default());
+    let e = detached(py, |p| study.envelope(&thrust, &length, p))?;
+    to_py(py, &e.report)
+}
+
+/// The battery tables (`edrill battery --json`), with the options of `edrill battery`.
+#[pyfunction]
+#[pyo3(signature = (scenario, mean_load=None, season=None, rest_days=1, end_of_life=0.8, site_supply=None))]
+fn battery<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    mean_load: Option<String>,
+    season: Option<usize>,
+    rest_days: usize,
+    end_of_life: f64,
+    site_supply: Option<String>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    let options = edrill_study::battery::BatteryOptions {
+        mean_load,
+        season,
+        rest_days,
+        end_of_life,
+        site_supply,
+    };
+    let r = detached(py, |p| study.battery(&options, p))?;
+    to_py(py, &r)
+}
+
+/// The electric rig against a diesel one on the same job (`edrill compare --json`).
+#[pyfunction]
+fn compare<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    let r = detached(py, |p| study.compare(p))?;
+    to_py(py, &r)
+}
+
+/// The torsional string (`edrill torsion --json`).
+#[pyfunction]
+fn torsion<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    let r = detached(py, |p| study.torsion(p))?;
+    to_py(py, &r)
+}
+
+/// The rod-by-rod plan (`edrill plan --json`).
+#[pyfunction]
+fn plan<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    to_py(py, &study.plan().map_err(|e| study_error(py, e))?)
+}
+
+/// The product pipe's pullback by ASTM F1962 (`edrill pullback --json`).
+#[pyfunction]
+fn pullback<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    to_py(py, &study.pullback().map_err(|e| study_error(py, e))?)
+}
+
+/// The frac-out check (`edrill frac-out --json`).
+#[pyfunction]
+fn frac_out<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    to_py(py, &study.frac_out().map_err(|e| study_error(py, e))?)
+}
+
 #[pymodule]
 #[pyo3(name = "edrill")]
 fn edrill_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -468,5 +636,15 @@ fn edrill_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(example, m)?)?;
     m.add_function(wrap_pyfunction!(examples, m)?)?;
     m.add_function(wrap_pyfunction!(example_text, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(torque_drag, m)?)?;
+    m.add_function(wrap_pyfunction!(track, m)?)?;
+    m.add_function(wrap_pyfunction!(envelope, m)?)?;
+    m.add_function(wrap_pyfunction!(battery, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(torsion, m)?)?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(pullback, m)?)?;
+    m.add_function(wrap_pyfunction!(frac_out, m)?)?;
     Ok(())
 }

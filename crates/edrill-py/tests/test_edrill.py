@@ -315,3 +315,57 @@ def test_mutated_scenarios_are_refused_as_the_cli_refuses_them(tmp_path):
             outcomes["model error"] += 1
     print("python mutants:", outcomes)
     assert outcomes["refused"] > 30 and outcomes["ran"] > 30, outcomes
+
+
+COMMANDS = ["run", "torque-drag", "track", "envelope", "battery", "compare", "torsion", "plan",
+            "pullback", "frac-out"]
+
+
+def same(a, b, path=""):
+    """The Python answer and the CLI's JSON agree: same keys and strings, numbers to 1e-12."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        assert a.keys() == b.keys(), (path, a.keys() ^ b.keys())
+        for k in a:
+            same(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            same(x, y, f"{path}[{i}]")
+    elif isinstance(a, float) or isinstance(b, float):
+        assert close(float(a), float(b)), (path, a, b)
+    else:
+        assert a == b, (path, a, b)
+
+
+@pytest.mark.parametrize("example", ["reference", "crossing", "pilot", "blockage"])
+def test_every_study_command_equals_the_clis_json(example, tmp_path):
+    # The same study API under both faces: each command's Python answer is its --json,
+    # or the same refusal.
+    toml = tmp_path / f"{example}.toml"
+    toml.write_text(edrill.example_text(example))
+    for command in COMMANDS:
+        done = subprocess.run([str(EDRILL), command, str(toml), "--json"], capture_output=True,
+                              text=True)
+        function = getattr(edrill, command.replace("-", "_"))
+        if done.returncode != 0:
+            with pytest.raises((edrill.ScenarioError, edrill.ModelError, ValueError)):
+                function(str(toml))
+            continue
+        same(function(str(toml)), json.loads(done.stdout), f"{example} {command}")
+
+
+def test_a_scenario_argument_may_be_an_object_a_name_a_path_or_text(tmp_path):
+    text = edrill.example_text("crossing")
+    (tmp_path / "c.toml").write_text(text)
+    answers = [edrill.plan(x) for x in
+               (edrill.example("crossing"), "crossing", tmp_path / "c.toml", text)]
+    for a in answers[1:]:
+        assert a["rods_too_tight"] == answers[0]["rods_too_tight"]
+        assert len(a["rods"]) == len(answers[0]["rods"])
+    with pytest.raises(TypeError):
+        edrill.plan(42)
+
+
+def test_the_job_warns_as_edrill_run_does():
+    job = edrill.example("crossing").job()
+    assert any(w.startswith("frac-out:") for w in job["warnings"]), job["warnings"]

@@ -4,34 +4,12 @@
 
 use crate::output::{print_json, write_file};
 use crate::plot::{Figure, Panel, Series};
-use anyhow::{Context, Result, anyhow, bail};
-use edrill::calibrate::{
-    Calibration, CalibrationInput, CutUnknowns, DriveCalibration, FitOptions, Parameter,
-    ParameterKind, SampleKind, calibrate, calibrate_drives,
-};
-use edrill::cutting::ToolEfficiency;
-use edrill::hydraulics::PressureModel;
-use edrill::units::{Dimension, parse_as};
-use serde::Serialize;
+use anyhow::{Context, Result, bail};
+use edrill::calibrate::{Calibration, DriveCalibration, ParameterKind, SampleKind};
+use edrill_study::Study;
+use edrill_study::calibrate::{CalibrateOptions, CalibrationStudy, Fit};
 use std::io::Write;
 use std::path::PathBuf;
-
-/// What of the cut to fit.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Default)]
-pub enum Fit {
-    /// SE/η_tool per layer (η unknown).
-    #[default]
-    SeOverEta,
-    /// SE per layer, with the scenario's constant η_tool.
-    Se,
-    /// One η_tool, with the scenario's soil SE.
-    Eta,
-    /// SE and η_tool both (reported as confounded: their quotient only).
-    SeAndEta,
-    /// η_tool at each operating point (advance and rotary speed) the log cuts at, with the
-    /// scenario's soil SE, and the map η(v, ω) through them (six points or more).
-    EtaMap,
-}
 
 #[derive(clap::Args)]
 #[command(after_help = "\
@@ -45,7 +23,7 @@ pump law (the scenario's form: base + per metre, or a Bingham mud's PV and YP th
 circuit) is fitted to the pump's steady states, and each drive's efficiency to its electrical \
 power (rotary_electrical_kw, mast_electrical_kw, pump_electrical_kw).\n\n\
 --svg: measured and fitted rig torque and rig force against the tool position (cutting samples), \
-and the pump pressure (steady states).")]
+and the pump pressure (steady states).\n\nExamples:\n  edrill example reference > reference.toml\n  edrill run reference.toml --out job\n  edrill calibrate job/power.csv --scenario reference.toml --from \"5.8 h\" --until \"16.6 h\"")]
 pub struct Args {
     /// The drive log (CSV or LAS 2.0).
     pub log: PathBuf,
@@ -55,8 +33,11 @@ pub struct Args {
     /// A TOML file with a [log] section mapping channels to the log's columns and units.
     #[arg(long, value_name = "FILE")]
     pub mapping: Option<PathBuf>,
-    /// What of the cut to fit.
-    #[arg(long, value_enum, default_value_t = Fit::SeOverEta)]
+    /// What of the cut to fit: se-over-eta (SE/η_tool per layer, η unknown), se (SE per
+    /// layer with the scenario's constant η_tool), eta (one η_tool with the scenario's SE),
+    /// se-and-eta (both: under the paper's law confounded, their quotient only), eta-map
+    /// (η_tool at each operating point the log cuts at and the map η(v, ω) through them).
+    #[arg(long, default_value = "se-over-eta", value_parser = fit_name)]
     pub fit: Fit,
     /// The set thrust on the face while cutting (default: the scenario's first [envelope] thrust).
     #[arg(long, value_name = "FORCE")]
@@ -109,110 +90,11 @@ pub struct Args {
     pub png: Option<PathBuf>,
 }
 
-/// A fitted parameter as `--json` prints it.
-#[derive(Serialize)]
-pub struct ParameterRow {
-    /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`,
-    /// `tool_efficiency[0]` (at an operating point), `base_pressure`, `pressure_per_metre`,
-    /// `plastic_viscosity`, `yield_point`, `rotary_efficiency`, `mast_efficiency`,
-    /// `pump_set_efficiency`.
-    pub name: String,
-    /// SI unit of the value: `1`, `Pa`, `Pa/m` or `Pa s`.
-    pub unit: &'static str,
-    pub value: f64,
-    pub standard_error: f64,
-    pub low_95: f64,
-    pub high_95: f64,
-    /// The residual bootstrap's percentile interval, with `--bootstrap`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub bootstrap_low_95: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub bootstrap_high_95: Option<f64>,
+/// A `--fit` name.
+fn fit_name(name: &str) -> Result<Fit, String> {
+    name.parse().map_err(|e: edrill_study::Error| e.to_string())
 }
 
-/// What `edrill calibrate --json` prints.
-#[derive(Serialize)]
-pub struct Report {
-    pub log: String,
-    pub scenario: String,
-    pub parameters: Vec<ParameterRow>,
-    /// Layers along the bore, m.
-    pub layers: Vec<edrill::calibrate::Layer>,
-    /// With `--fit eta-map`: the operating points (SI) whose `tool_efficiency[k]` is fitted.
-    pub operating_points: Vec<edrill::calibrate::OperatingPoint>,
-    /// With `--fit eta-map`: how well the map η(v, ω) fits the points' η, when fitted.
-    pub efficiency_map: Option<edrill::cutting::FitReport>,
-    pub boundaries_m: Vec<f64>,
-    /// Samples per kind, strokes, rod connections.
-    pub samples: usize,
-    pub cutting: usize,
-    pub off_bottom_rotation: usize,
-    pub pull_without_cutting: usize,
-    pub still: usize,
-    pub strokes: usize,
-    pub rod_connections: usize,
-    /// Runs where the pump's flow and pressure are steady.
-    pub pump_steady_states: usize,
-    pub torque_noise_nm: f64,
-    pub force_noise_n: f64,
-    /// Noise of the pump pressure from the pump law's residuals, Pa.
-    pub pressure_noise_pa: Option<f64>,
-    pub residual_variance: f64,
-    pub degrees_of_freedom: usize,
-    pub confounded: Vec<(String, String)>,
-    pub warnings: Vec<String>,
-    /// Each fitted sample: logged and fitted torque (N·m) and force (N).
-    pub residuals: Vec<edrill::calibrate::Residual>,
-    /// Each steady-state sample of the pump law: logged and fitted pressure (Pa).
-    pub pressure_residuals: Vec<edrill::calibrate::PressureResidual>,
-}
-
-fn report(log: &str, scenario: &str, n: usize, c: &Calibration, d: &DriveCalibration) -> Report {
-    let seg = &c.segmentation;
-    Report {
-        log: log.to_string(),
-        scenario: scenario.to_string(),
-        parameters: c
-            .parameters
-            .iter()
-            .chain(&d.parameters)
-            .map(|p| ParameterRow {
-                name: p.kind.name(),
-                unit: p.kind.unit(),
-                value: p.value,
-                standard_error: p.standard_error,
-                low_95: p.low,
-                high_95: p.high,
-                bootstrap_low_95: None,
-                bootstrap_high_95: None,
-            })
-            .collect(),
-        layers: c.layers.layers.clone(),
-        operating_points: c.operating_points.clone(),
-        efficiency_map: c.efficiency_map().and_then(Result::ok).map(|m| m.fit),
-        boundaries_m: c.layers.boundaries.clone(),
-        samples: n,
-        cutting: seg.count(SampleKind::Cutting),
-        off_bottom_rotation: seg.count(SampleKind::OffBottomRotation),
-        pull_without_cutting: seg.count(SampleKind::PullWithoutCutting),
-        still: seg.count(SampleKind::Still),
-        strokes: seg.strokes.len(),
-        rod_connections: seg.connections.len(),
-        pump_steady_states: seg.pump_steady.len(),
-        torque_noise_nm: c.torque_noise,
-        force_noise_n: c.force_noise,
-        pressure_noise_pa: d.pressure_noise,
-        residual_variance: c.residual_variance,
-        degrees_of_freedom: c.degrees_of_freedom,
-        confounded: c.confounded.iter().chain(&d.confounded).cloned().collect(),
-        warnings: c.warnings.iter().chain(&d.warnings).cloned().collect(),
-        residuals: c.residuals.clone(),
-        pressure_residuals: d.pressure_residuals.clone(),
-    }
-}
-
-/// Measured against fitted rig torque and force along the bore (cutting samples), and the pump
-/// pressure (steady states) where the pump law was fitted.
 fn figure(c: &Calibration, d: &DriveCalibration, name: &str) -> Figure {
     let cut: Vec<_> = c
         .residuals
@@ -291,220 +173,63 @@ fn today() -> String {
 /// The scenario's text with the calibration written in, validated, written whole.
 fn write_scenario(
     args: &Args,
-    s: &edrill_scenario::Scenario,
-    c: &Calibration,
-    d: &DriveCalibration,
+    study: &Study,
+    calibration: &CalibrationStudy,
     shown: &str,
     path: &std::path::Path,
 ) -> Result<()> {
     let text = std::fs::read_to_string(&args.scenario)
         .with_context(|| format!("cannot read {}", args.scenario.display()))?;
-    // One soil in a scenario: the layers' values weighted by their cutting samples.
-    let weighted = |pick: &dyn Fn(ParameterKind) -> Option<usize>| -> Option<f64> {
-        let (sum, n) = c
-            .parameters
-            .iter()
-            .fold((0.0, 0usize), |(sum, n), p| match pick(p.kind) {
-                Some(layer) => {
-                    let w = c.layers.layers.get(layer).map_or(1, |l| l.samples.max(1));
-                    (sum + p.value * w as f64, n + w)
-                }
-                None => (sum, n),
-            });
-        (n > 0).then(|| sum / n as f64)
-    };
-    let eta = match s.power.as_ref().map(|p| &p.tool.efficiency) {
-        Some(ToolEfficiency::Constant(eta)) => Some(*eta),
-        _ => None,
-    };
-    let mut source = shown.to_string();
-    let specific_energy = match args.fit {
-        Fit::Se => weighted(&|k| match k {
-            ParameterKind::SpecificEnergy { layer } => Some(layer),
-            _ => None,
-        }),
-        Fit::SeOverEta | Fit::SeAndEta => {
-            source.push_str(", SE/η fitted times the scenario's η");
-            weighted(&|k| match k {
-                ParameterKind::SpecificEnergyOverEfficiency { layer } => Some(layer),
-                _ => None,
-            })
-            .zip(eta)
-            .map(|(q, eta)| q * eta)
-        }
-        Fit::Eta | Fit::EtaMap => None,
-    };
-    if c.layers.layers.len() > 1 {
-        eprintln!(
-            "warning: {} layers found; the scenario takes one soil: its SE is their mean weighted by cutting samples",
-            c.layers.layers.len()
-        );
-    }
-    let mut mud = (None, None);
-    let pump_law = match d.pressure_model {
-        Some(PressureModel::Linear {
-            base_pressure,
-            loss_per_metre,
-        }) => Some((base_pressure, loss_per_metre)),
-        Some(PressureModel::Circuit { .. }) => {
-            let value = |k| d.parameter(k).map(|p: &Parameter| p.value);
-            mud = (
-                value(ParameterKind::PlasticViscosity),
-                value(ParameterKind::YieldPoint),
-            );
-            None
-        }
-        None => None,
-    };
-    let values = edrill_scenario::calibrated::Calibrated {
-        mu_beta: c.parameter(ParameterKind::WallFriction).map(|p| p.value),
-        specific_energy,
-        efficiency: c.parameter(ParameterKind::Efficiency).map(|p| p.value),
-        efficiency_points: match c.efficiency_map() {
-            Some(Ok(_)) => Some(c.efficiency_points()),
-            Some(Err(e)) => {
-                eprintln!("warning: the tool's efficiency is not written: {e}");
-                None
-            }
-            None => None,
-        },
-        pump_law,
-        mud,
-        source,
-    };
+    let (values, warnings) = calibration.scenario_values(study, args.fit, shown);
     let (out, _, left_out) = edrill_scenario::calibrated::rewrite(
         &args.scenario.display().to_string(),
         &text,
         args.scenario.parent(),
         &values,
     )?;
-    for note in left_out {
+    for note in warnings.iter().chain(&left_out) {
         eprintln!("warning: {note}");
-    }
-    if d.parameters
-        .iter()
-        .any(|p| matches!(p.kind, ParameterKind::DriveEfficiency { .. }))
-    {
-        eprintln!(
-            "warning: the drives' efficiencies are reported, not written: the scenario's drives are presets or inline tables"
-        );
     }
     write_file(path, |w| Ok(w.write_all(out.as_bytes())?))
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let s = super::scenario(Some(&args.scenario))?;
+    let study = super::study(Some(&args.scenario))?;
+    let s = study.scenario();
     let log = edrill_scenario::drivelog::load_log(&args.log, args.mapping.as_deref())?;
-    let time = |t: &Option<String>, name: &str, default: f64| -> Result<f64> {
-        t.as_deref().map_or(Ok(default), |t| {
-            parse_as(t, Dimension::TIME, "5.8 h").with_context(|| format!("--{name}"))
-        })
-    };
-    let log = log.window(
-        time(&args.from, "from", f64::NEG_INFINITY)?,
-        time(&args.until, "until", f64::INFINITY)?,
-    );
-    let power = s.power.as_ref().ok_or_else(|| {
-        anyhow!(
-            "{}: the scenario has no [tool] section: the fit needs the tool's face",
-            s.name
-        )
-    })?;
-    let thrust = match &args.thrust {
-        Some(t) => parse_as(t, Dimension::FORCE, "20 kN").with_context(|| "--thrust")?,
-        None => power.envelope.thrusts.first().copied().unwrap_or(0.0),
-    };
-    let constant_eta = || match &power.tool.efficiency {
-        ToolEfficiency::Constant(eta) => Ok(*eta),
-        ToolEfficiency::Map(_) => Err(anyhow!(
-            "--fit se needs a constant [tool] efficiency, the scenario has an efficiency map"
-        )),
-    };
-    let unknowns = match args.fit {
-        Fit::SeOverEta => CutUnknowns::SpecificEnergyOverEfficiency,
-        Fit::Se => CutUnknowns::SpecificEnergy {
-            efficiency: constant_eta()?,
-        },
-        Fit::Eta => CutUnknowns::Efficiency {
-            specific_energy: power.soil.specific_energy,
-        },
-        Fit::SeAndEta => CutUnknowns::SpecificEnergyAndEfficiency,
-        Fit::EtaMap => CutUnknowns::EfficiencyMap {
-            specific_energy: power.soil.specific_energy,
-        },
-    };
-    let stations = s
-        .bore
-        .path
-        .stations(s.bore.step, f64::INFINITY)
-        .map_err(|e| anyhow!("{}: {e}", s.name))?;
-    let geometry = edrill::friction::StringGeometry::from_stations(&stations);
-    let input = CalibrationInput {
-        geometry: &geometry,
-        string: s.string.friction(),
-        face: power.tool.face,
-        thrust,
-        law: s.cutting,
-        efficiency: match &power.tool.efficiency {
-            ToolEfficiency::Constant(eta) => *eta,
-            ToolEfficiency::Map(_) => edrill::cutting::DEFAULT_TOOL_EFFICIENCY,
-        },
-        unknowns,
-    };
-    let options = FitOptions::default();
-    let c =
-        calibrate(&log, &input, &options).map_err(|e| anyhow!("{}: {e}", args.log.display()))?;
-    let drives = calibrate_drives(&log, &c.segmentation, &s.rig.pressure)
-        .map_err(|e| anyhow!("{}: the pump law and the drives: {e}", args.log.display()))?;
-    let boot = match args.bootstrap {
-        Some(n) => {
-            let fail = |e| anyhow!("{}: bootstrap: {e}", args.log.display());
-            let mut b = edrill::calibrate::bootstrap(&log, &input, &options, &c, n, args.seed)
-                .map_err(fail)?;
-            b.extend(
-                edrill::calibrate::bootstrap_drives(
-                    &log,
-                    &c.segmentation,
-                    &s.rig.pressure,
-                    &drives,
-                    n,
-                    args.seed,
-                )
-                .map_err(fail)?,
-            );
-            Some(b)
-        }
-        None => None,
-    };
     let shown = args.log.display().to_string();
+    let options = CalibrateOptions {
+        fit: args.fit,
+        thrust: args.thrust.clone(),
+        from: args.from.clone(),
+        until: args.until.clone(),
+        bootstrap: args.bootstrap,
+        seed: args.seed,
+    };
+    let calibration = study.calibrate(&log, &shown, &options)?;
+    let (c, drives) = (&calibration.calibration, &calibration.drives);
     let plots = crate::output::Outputs {
         svg: args.svg.clone(),
         png: args.png.clone(),
         ..Default::default()
     };
     if plots.wants_figure() {
-        plots.write_figure(&figure(&c, &drives, &shown))?;
+        plots.write_figure(&figure(c, drives, &shown))?;
     }
     if let Some(path) = &args.write_scenario {
-        write_scenario(args, &s, &c, &drives, &shown, path)?;
+        write_scenario(args, &study, &calibration, &shown, path)?;
     }
-    let mut r = report(&shown, &s.name, log.len(), &c, &drives);
-    if let Some(b) = &boot {
-        for (row, bi) in r.parameters.iter_mut().zip(b) {
-            row.bootstrap_low_95 = Some(bi.low);
-            row.bootstrap_high_95 = Some(bi.high);
-        }
-    }
+    let r = &calibration.report;
     if let Some(name) = &args.save {
         let record = edrill_scenario::library::Record {
             name: name.clone(),
             site: args.site.clone(),
             soil: args.soil_description.clone(),
             rig: args.rig.clone(),
-            tool: args
-                .tool
-                .clone()
-                .unwrap_or_else(|| format!("{:.0} mm", 1e3 * power.tool.face.diameter())),
+            tool: args.tool.clone().unwrap_or_else(|| match &s.power {
+                Some(power) => format!("{:.0} mm", 1e3 * power.tool.face.diameter()),
+                None => String::new(),
+            }),
             date: args.date.clone().unwrap_or_else(today),
             log: shown.clone(),
             parameters: r
@@ -523,7 +248,7 @@ pub fn run(args: &Args) -> Result<()> {
         edrill_scenario::library::Library::open(&args.library)?.save(&record)?;
     }
     if args.json {
-        return print_json(&r);
+        return print_json(r);
     }
     if r.cutting == 0 {
         bail!("{shown}: no cutting sample");

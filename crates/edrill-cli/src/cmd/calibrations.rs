@@ -10,6 +10,9 @@ use std::path::PathBuf;
 pub const DEFAULT_LIBRARY: &str = "edrill-calibrations.sqlite";
 
 #[derive(clap::Args)]
+#[command(
+    after_help = "Examples:\n  edrill calibrations\n  edrill calibrations site-a-ream --library site.sqlite --json"
+)]
 pub struct Args {
     /// Show this calibration (default: list them all).
     pub name: Option<String>,

@@ -5,6 +5,9 @@ use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
+#[command(
+    after_help = "Examples:\n  edrill example crossing > crossing.toml\n  edrill check crossing.toml"
+)]
 pub struct Args {
     /// Scenario file (TOML).
     pub file: PathBuf,
@@ -12,7 +15,8 @@ pub struct Args {
 
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
-    let s = super::scenario(Some(&args.file))?;
+    let study = super::study(Some(&args.file))?;
+    let s = study.scenario();
     writeln!(
         out,
         "{}: ok — \"{}\", bore {:.2} m, tool at {:.2} m",

@@ -3,9 +3,10 @@
 
 use crate::output::{print_json, write_csv};
 use crate::plot::Drawing;
-use anyhow::{Context, Result, anyhow, bail};
-use edrill::envelope::{Constraint, OperatingEnvelope, PointLoads};
-use edrill::units::{Dimension, parse_as, to_rpm};
+use anyhow::{Context, Result, anyhow};
+use edrill::envelope::{Constraint, OperatingEnvelope};
+use edrill::units::to_rpm;
+use edrill_study::envelope::EnvelopeStudy;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
@@ -14,7 +15,7 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
 #[command(
-    after_help = "CSV: every grid point (thrust, length, v, omega, feasible, constraint). SVG: the feasible regions over (omega, v), one panel per thrust."
+    after_help = "CSV: every grid point (thrust, length, v, omega, feasible, constraint). SVG: the feasible regions over (omega, v), one panel per thrust.\n\nExamples:\n  edrill envelope --thrust \"20 kN,40 kN\" --length \"0 m,200 m\" --svg envelope.svg"
 )]
 pub struct Args {
     /// Scenario file (TOML) with a [tool] section; default: the embedded reference job.
@@ -32,56 +33,17 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// One envelope: a thrust and a string length, its best point and what binds there.
-#[derive(Serialize)]
-pub struct Case {
-    /// `None`: the bit-rock law sets the thrust at each point.
-    pub thrust_n: Option<f64>,
-    pub string_length_m: f64,
-    pub feasible_points: usize,
-    pub grid_points: usize,
-    pub best_advance_m_per_min: Option<f64>,
-    pub best_rotary_rpm: Option<f64>,
-    pub binding_constraint: Option<Constraint>,
-    pub best_rotary_range_rpm: Option<(f64, f64)>,
-    pub best: Option<PointLoads>,
-}
-
-/// What `edrill envelope --json` prints; each field's name ends in its unit.
-#[derive(Serialize)]
-pub struct Report {
-    pub scenario: String,
-    pub soil: String,
-    pub specific_energy_kwh_per_m3: f64,
-    pub tool_diameter_m: f64,
-    pub rig: &'static str,
-    pub cases: Vec<Case>,
-    pub warnings: Vec<String>,
-}
-
-/// The envelopes of a scenario: the report and what its figure and CSV draw on.
-pub struct Computed {
-    pub report: Report,
-    /// One per thrust and length, thrust by thrust.
-    pub envelopes: Vec<OperatingEnvelope>,
-    pub thrusts: Vec<f64>,
-    /// Whether the thrusts are set (the paper's law) rather than the bit-rock law's.
-    pub set_thrust: bool,
-}
-
-impl Computed {
-    /// The feasible regions over (ω, v), one panel per thrust, with each best point.
-    pub fn figure(&self) -> EnvelopeFigure<'_> {
-        EnvelopeFigure {
-            title: &self.report.scenario,
-            thrusts: &self.thrusts,
-            labels: self
-                .thrusts
-                .iter()
-                .map(|&t| thrust_label(self.set_thrust.then_some(t)))
-                .collect(),
-            envelopes: &self.envelopes,
-        }
+/// The envelopes' figure: one panel per thrust, with each best point.
+pub fn figure(computed: &EnvelopeStudy) -> EnvelopeFigure<'_> {
+    EnvelopeFigure {
+        title: &computed.report.scenario,
+        thrusts: &computed.thrusts,
+        labels: computed
+            .thrusts
+            .iter()
+            .map(|&t| thrust_label(computed.set_thrust.then_some(t)))
+            .collect(),
+        envelopes: &computed.envelopes,
     }
 }
 
@@ -95,95 +57,15 @@ struct Row {
     constraint: &'static str,
 }
 
-fn quantities(texts: &[String], dim: Dimension, example: &str, what: &str) -> Result<Vec<f64>> {
-    texts
-        .iter()
-        .map(|t| {
-            let v = parse_as(t.trim(), dim, example).map_err(|e| anyhow!("--{what} {t:?}: {e}"))?;
-            if v < 0.0 {
-                bail!("--{what} {t:?}: must not be negative");
-            }
-            Ok(v)
-        })
-        .collect()
-}
-
-/// The scenario's envelopes for `thrust` and `length` (quantity strings as the command line
-/// gives them; empty: the scenario's `[envelope]`), telling `observer` the share done.
-pub fn compute(
-    s: &edrill_scenario::Scenario,
-    thrust: &[String],
-    length: &[String],
-    observer: &mut dyn FnMut(f64),
-) -> Result<Computed> {
-    let power = s.power.as_ref().ok_or_else(|| {
-        anyhow!(
-            "{}: the scenario has no [tool] section; the envelope needs a tool, a soil and a pump \
-             (see `edrill example reference`)",
-            s.name
-        )
-    })?;
-    let set_thrust = power.law.uses_set_thrust();
-    let thrusts = if thrust.is_empty() {
-        power.envelope.thrusts.clone()
-    } else if !set_thrust {
-        bail!(
-            "--thrust: the scenario's bit-rock law ([cutting] law = \"bit_rock\") sets the \
-             thrust at each point from the depth of cut"
-        );
-    } else {
-        quantities(thrust, Dimension::FORCE, "20 kN", "thrust")?
-    };
-    let lengths = if length.is_empty() {
-        power.envelope.lengths.clone()
-    } else {
-        quantities(length, Dimension::LENGTH, "200 m", "length")?
-    };
-    let envelopes: Vec<OperatingEnvelope> = s
-        .envelopes_observed(Some(&thrusts), Some(&lengths), observer)
-        .ok_or_else(|| anyhow!("{}: the scenario has no [tool] section", s.name))??;
-    let cases: Vec<Case> = envelopes
-        .iter()
-        .map(|e| Case {
-            thrust_n: set_thrust.then_some(e.thrust),
-            string_length_m: e.string_length,
-            feasible_points: e.feasible_count(),
-            grid_points: e.status.len(),
-            best_advance_m_per_min: e.best.map(|b| b.loads.advance * 60.0),
-            best_rotary_rpm: e.best.map(|b| to_rpm(b.loads.rotary_speed)),
-            binding_constraint: e.best.map(|b| b.binding),
-            best_rotary_range_rpm: e
-                .best
-                .map(|b| (to_rpm(b.rotary_range.0), to_rpm(b.rotary_range.1))),
-            best: e.best.map(|b| b.loads),
-        })
-        .collect();
-    let report = Report {
-        scenario: s.name.clone(),
-        soil: power.soil.name.clone(),
-        specific_energy_kwh_per_m3: power.soil.specific_energy / 3.6e6,
-        tool_diameter_m: power.tool.face.diameter(),
-        rig: "rotary, mast and pump drives of the scenario",
-        cases,
-        warnings: s.warnings.clone(),
-    };
-    Ok(Computed {
-        report,
-        envelopes,
-        thrusts,
-        set_thrust,
-    })
-}
-
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
-    let s = super::scenario(args.file.as_deref())?;
-    let bar = crate::output::progress_share(args.quiet, "envelope");
-    let computed = compute(&s, &args.thrust, &args.length, &mut |share| {
-        crate::output::set_fraction(&bar, share)
-    });
-    bar.finish_and_clear();
-    let computed = computed?;
+    let study = super::study(args.file.as_deref())?;
+    let s = study.scenario();
+    let computed = study.envelope(
+        &args.thrust,
+        &args.length,
+        &mut super::Bar::new(args.quiet, "envelope"),
+    )?;
     let (envelopes, set_thrust) = (&computed.envelopes, computed.set_thrust);
     if let Some(path) = &args.out.csv {
         let mut rows = Vec::new();
@@ -205,7 +87,7 @@ pub fn run(args: &Args) -> Result<()> {
         write_csv(path, &rows)?;
     }
     if args.out.wants_figure() {
-        args.out.write_figure(&computed.figure())?;
+        args.out.write_figure(&figure(&computed))?;
     }
     let report = &computed.report;
     if args.out.json {
@@ -268,24 +150,23 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-const COLOURS: [RGBColor; 13] = [
-    RGBColor(127, 127, 127), // k_power
-    RGBColor(148, 103, 189), // tool min
-    RGBColor(148, 103, 189), // tool max
-    RGBColor(31, 119, 180),  // pump flow
-    RGBColor(23, 190, 207),  // pump pressure
-    RGBColor(0, 80, 160),    // pump power
-    RGBColor(214, 39, 40),   // rotary torque
-    RGBColor(255, 127, 14),  // rotary power
-    RGBColor(140, 86, 75),   // rotary speed
-    RGBColor(44, 160, 44),   // mast force
-    RGBColor(0, 110, 0),     // mast power
-    RGBColor(188, 189, 34),  // mast speed
-    RGBColor(0, 0, 0),       // sweep limit
-];
-
+/// Each constraint's colour (a match, so that a new constraint cannot be left without one).
 fn colour(c: Constraint) -> RGBColor {
-    COLOURS[c as usize]
+    match c {
+        Constraint::KPower => RGBColor(127, 127, 127),
+        Constraint::ToolMinSpeed | Constraint::ToolMaxSpeed => RGBColor(148, 103, 189),
+        Constraint::PumpFlow => RGBColor(31, 119, 180),
+        Constraint::PumpPressure => RGBColor(23, 190, 207),
+        Constraint::PumpPower => RGBColor(0, 80, 160),
+        Constraint::RotaryTorque => RGBColor(214, 39, 40),
+        Constraint::RotaryPower => RGBColor(255, 127, 14),
+        Constraint::RotarySpeed => RGBColor(140, 86, 75),
+        Constraint::MastForce => RGBColor(44, 160, 44),
+        Constraint::MastPower => RGBColor(0, 110, 0),
+        Constraint::MastSpeed => RGBColor(188, 189, 34),
+        Constraint::DepthOfCut => RGBColor(227, 119, 194),
+        Constraint::SweepLimit => RGBColor(0, 0, 0),
+    }
 }
 
 /// Boundary pieces of one envelope: polylines in (rpm, m/min), each with the constraint met

@@ -5,6 +5,7 @@ use edrill_scenario::{EXAMPLES, example};
 use std::io::Write;
 
 #[derive(clap::Args)]
+#[command(after_help = "Examples:\n  edrill example\n  edrill example crossing > crossing.toml")]
 pub struct Args {
     /// Example to print; without it, the list.
     pub name: Option<String>,

@@ -3,15 +3,14 @@
 
 use crate::output::{print_json, write_csv};
 use crate::plot::{Figure, Panel, Series};
-use anyhow::{Result, anyhow};
-use edrill::fracout::{FracOut, frac_out};
-use serde::Serialize;
+use anyhow::Result;
+use edrill_study::frac_out::FracOutReport;
 use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
 #[command(
-    after_help = "CSV: the station table of every phase (s, depth, allowable and annular pressure, safety factor). SVG: the limit and annular pressures along the bore."
+    after_help = "CSV: the station table of every phase (s, depth, allowable and annular pressure, safety factor). SVG: the limit and annular pressures along the bore.\n\nExamples:\n  edrill frac-out\n  edrill frac-out crossing.toml --csv frac-out.csv --svg frac-out.svg"
 )]
 pub struct Args {
     /// Scenario file (TOML) with `[[soil.layers]]`; default: the embedded `crossing` example.
@@ -20,88 +19,8 @@ pub struct Args {
     pub out: crate::output::Outputs,
 }
 
-/// What `edrill frac-out --json` prints; pressures in Pa, lengths in m.
-#[derive(Serialize)]
-pub struct Report {
-    pub scenario: String,
-    pub fluid: edrill::hydraulics::Fluid,
-    pub notes: Vec<String>,
-    pub warnings: Vec<String>,
-    #[serde(flatten)]
-    pub result: FracOut,
-    /// Whether each phase's hole differs from the previous phase's (its limit pressure is
-    /// drawn).
-    #[serde(skip)]
-    new_hole: Vec<bool>,
-}
-
-/// The phases whose frac-out factor falls below the required one (for `edrill run`), or why
-/// the check could not run; nothing when the scenario has no soil layers.
-pub fn warnings(s: &edrill_scenario::Scenario) -> Vec<String> {
-    let Some(spec) = &s.crossing.frac_out else {
-        return vec![];
-    };
-    let result = s
-        .frac_out_inputs()
-        .map_err(|e| e.to_string())
-        .and_then(|i| {
-            frac_out(
-                &spec.soil,
-                &i.stations,
-                &i.phases,
-                spec.required_safety_factor,
-            )
-            .map_err(|e| e.to_string())
-        });
-    match result {
-        Err(e) => vec![format!("frac-out check not run: {e}")],
-        Ok(r) => r
-            .phases
-            .iter()
-            .filter(|p| p.below_required)
-            .map(|p| {
-                format!(
-                    "frac-out: the {} reaches a factor of {:.2} at s = {:.1} m, below the required {:.2}",
-                    p.phase,
-                    p.min_safety_factor.unwrap_or(f64::NAN),
-                    p.at_s_m.unwrap_or(f64::NAN),
-                    r.required_safety_factor
-                )
-            })
-            .collect(),
-    }
-}
-
-/// The frac-out check of the scenario (`[[soil.layers]]`, `[crossing.frac_out]`): the limit
-/// and the annular pressure of every phase along the bore.
-pub fn compute(s: &edrill_scenario::Scenario) -> Result<Report> {
-    let inputs = s.frac_out_inputs().map_err(|e| anyhow!(e))?;
-    let spec = s
-        .crossing
-        .frac_out
-        .as_ref()
-        .expect("frac_out_inputs checked it");
-    let result = frac_out(
-        &spec.soil,
-        &inputs.stations,
-        &inputs.phases,
-        spec.required_safety_factor,
-    )?;
-    let new_hole = (0..inputs.phases.len())
-        .map(|i| i == 0 || inputs.phases[i].hole_radius != inputs.phases[i - 1].hole_radius)
-        .collect();
-    Ok(Report {
-        scenario: s.name.clone(),
-        fluid: spec.fluid,
-        notes: spec.fluid_note.iter().cloned().collect(),
-        warnings: s.warnings.clone(),
-        result,
-        new_hole,
-    })
-}
-
 /// The limit pressure (for each new hole) and the annular pressure of each phase along the bore.
-pub fn figure(report: &Report) -> Figure {
+pub fn figure(report: &FracOutReport) -> Figure {
     let result = &report.result;
     let mut series = Vec::new();
     for (i, phase) in result.phases.iter().enumerate() {
@@ -132,8 +51,9 @@ pub fn figure(report: &Report) -> Figure {
 
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
-    let s = super::scenario_or(args.file.as_deref(), "crossing")?;
-    let report = compute(&s)?;
+    let study = super::study_or(args.file.as_deref(), "crossing")?;
+    let s = study.scenario();
+    let report = study.frac_out()?;
     let result = &report.result;
     if let Some(path) = &args.out.csv {
         write_csv(path, &result.stations)?;
@@ -166,7 +86,12 @@ pub fn run(args: &Args) -> Result<()> {
                     ""
                 }
             )?,
-            _ => writeln!(out, "  {:<18} no station where the method applies", p.phase)?,
+            _ => writeln!(
+                out,
+                "  {:<18} {}",
+                p.phase,
+                p.note.unwrap_or("no station where the method applies")
+            )?,
         }
     }
     if let (Some(f), Some(at), Some(phase)) = (

@@ -19,56 +19,60 @@ pub mod torsion;
 pub mod track;
 
 use anyhow::Result;
-use edrill::mission::{EnergySource, Job, JobResult};
-use edrill_scenario::{DEFAULT_EXAMPLE, Scenario, example, load, parse_str};
+use edrill_study::{Progress, Study};
 use std::ops::ControlFlow;
 use std::path::Path;
 
-/// Runs `job` from `source` (`None`: an unlimited supply) with a progress bar on stderr, hidden
-/// off a terminal or when `quiet`: every command that runs a whole job runs it here.
-pub fn simulate_job(
-    job: &Job,
-    source: Option<&mut dyn EnergySource>,
-    quiet: bool,
-) -> Result<JobResult> {
-    let bar = crate::output::progress_share(quiet, "job");
-    let result = job.simulate_observed(source, &mut |p| {
-        crate::output::set_fraction(&bar, p.fraction());
+/// A progress bar on stderr over a share from 0 to 1, hidden off a terminal or when `quiet`;
+/// cleared when dropped.
+pub struct Bar(indicatif::ProgressBar);
+
+impl Bar {
+    /// A bar for `what`.
+    pub fn new(quiet: bool, what: &str) -> Self {
+        Bar(crate::output::progress_share(quiet, what))
+    }
+}
+
+impl Progress for Bar {
+    fn advance(&mut self, fraction: f64) -> ControlFlow<()> {
+        crate::output::set_fraction(&self.0, fraction);
         ControlFlow::Continue(())
-    });
-    bar.finish_and_clear();
-    Ok(result?)
+    }
 }
 
-/// The scenario in `file`, or the embedded default job; warnings go to stderr.
-pub fn scenario(file: Option<&Path>) -> Result<Scenario> {
-    let s = match file {
-        Some(path) => load(path)?,
-        None => {
-            let e = example(DEFAULT_EXAMPLE).expect("the default example is embedded");
-            parse_str(e.name, e.text, None)?
-        }
+impl Drop for Bar {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// Prints a study's warnings on stderr.
+fn warn(study: &Study) {
+    for w in study.warnings() {
+        eprintln!("warning: {w}");
+    }
+}
+
+/// The study of the scenario in `file`, or of the embedded default job; warnings go to stderr.
+pub fn study(file: Option<&Path>) -> Result<Study> {
+    let study = match file {
+        Some(path) => Study::load(path)?,
+        None => Study::default_example()?,
     };
-    for w in &s.warnings {
-        eprintln!("warning: {w}");
-    }
-    Ok(s)
+    warn(&study);
+    Ok(study)
 }
 
-/// The scenario in `file`, or the embedded example `example`; warnings go to stderr.
-pub fn scenario_or(file: Option<&Path>, example: &str) -> Result<Scenario> {
+/// The study of the scenario in `file`, or of the embedded example `example`; warnings go to
+/// stderr.
+pub fn study_or(file: Option<&Path>, example: &str) -> Result<Study> {
     match file {
-        Some(_) => scenario(file),
-        None => embedded(example),
+        Some(_) => study(file),
+        None => {
+            let study = Study::example(example)?;
+            warn(&study);
+            Ok(study)
+        }
     }
-}
-
-/// An embedded example by name; warnings go to stderr.
-pub fn embedded(name: &str) -> Result<Scenario> {
-    let e = example(name).ok_or_else(|| anyhow::anyhow!("no embedded example {name:?}"))?;
-    let s = parse_str(e.name, e.text, None)?;
-    for w in &s.warnings {
-        eprintln!("warning: {w}");
-    }
-    Ok(s)
 }

@@ -3,50 +3,20 @@
 use crate::output::{print_json, write_csv};
 use crate::plot::{Figure, Panel, Series};
 use anyhow::Result;
-use edrill::bore::plan::{ClearanceCheck, Plan, RodRow, plan};
-use serde::Serialize;
+use edrill::bore::plan::{ClearanceCheck, RodRow};
+use edrill_study::plan::PlanReport;
 use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
 #[command(
-    after_help = "CSV: one row per rod (number, measured length, pitch, depth, cover, horizontal distance, pitch change, flag). SVG: the profile (ground, bore, utilities, soil layers)."
+    after_help = "CSV: one row per rod (number, measured length, pitch, depth, cover, horizontal distance, pitch change, flag). SVG: the profile (ground, bore, utilities, soil layers).\n\nExamples:\n  edrill plan crossing.toml --svg profile.svg"
 )]
 pub struct Args {
     /// Scenario file (TOML); default: the embedded reference job.
     pub file: Option<PathBuf>,
     #[command(flatten)]
     pub out: crate::output::Outputs,
-}
-
-/// What `edrill plan --json` prints; each field's name ends in its unit.
-#[derive(Serialize)]
-pub struct Report {
-    pub scenario: String,
-    pub rod_length_m: f64,
-    pub min_bend_radius_m: f64,
-    pub hole_diameter_m: f64,
-    pub rods_too_tight: usize,
-    pub clearances_short: usize,
-    pub warnings: Vec<String>,
-    #[serde(flatten)]
-    pub plan: Plan,
-}
-
-/// The rod-by-rod plan of the scenario's bore, its cover and clearances.
-pub fn compute(s: &edrill_scenario::Scenario) -> Result<Report> {
-    let input = s.plan_input();
-    let result = plan(&input)?;
-    Ok(Report {
-        scenario: s.name.clone(),
-        rod_length_m: input.rod_length,
-        min_bend_radius_m: input.min_bend_radius,
-        hole_diameter_m: input.hole_diameter,
-        rods_too_tight: result.rods.iter().filter(|r| r.too_tight).count(),
-        clearances_short: result.clearances.iter().filter(|c| c.short).count(),
-        warnings: s.warnings.clone(),
-        plan: result,
-    })
 }
 
 /// A closed polyline around a point (a utility's section), radius at least 0.1 m to be seen.
@@ -61,7 +31,7 @@ fn circle(centre: [f64; 2], diameter: f64) -> Vec<(f64, f64)> {
 }
 
 /// The profile: ground, bore, the soil layers' tops and the utilities.
-pub fn profile_figure(s: &edrill_scenario::Scenario, report: &Report) -> Figure {
+pub fn profile_figure(s: &edrill_scenario::Scenario, report: &PlanReport) -> Figure {
     let result = &report.plan;
     let input = s.plan_input();
     let mut series = vec![
@@ -119,15 +89,16 @@ pub fn profile_figure(s: &edrill_scenario::Scenario, report: &Report) -> Figure 
 
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
-    let s = super::scenario(args.file.as_deref())?;
+    let study = super::study(args.file.as_deref())?;
+    let s = study.scenario();
     let input = s.plan_input();
-    let report = compute(&s)?;
+    let report = study.plan()?;
     let result = &report.plan;
     if let Some(path) = &args.out.csv {
         write_csv(path, &result.rods)?;
     }
     if args.out.wants_figure() {
-        args.out.write_figure(&profile_figure(&s, &report))?;
+        args.out.write_figure(&profile_figure(s, &report))?;
     }
     if args.out.json {
         return print_json(&report);

@@ -3,16 +3,15 @@
 
 use crate::output::{print_json, write_csv};
 use crate::plot::{Figure, Panel, Series};
-use anyhow::{Result, anyhow};
-use edrill::pipe::{PipeSpec, PullbackCheck, RigPull, Stresses, check_pullback, rig_pull};
-use edrill::pullback::PipeFill;
-use serde::Serialize;
+use anyhow::Result;
+use edrill::pipe::Stresses;
+use edrill_study::pullback::PullbackReport;
 use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
 #[command(
-    after_help = "CSV: the pull along the bore (tension, hydrokinetic term, pull, stresses). SVG: the pull along the bore."
+    after_help = "CSV: the pull along the bore (tension, hydrokinetic term, pull, stresses). SVG: the pull along the bore.\n\nExamples:\n  edrill pullback\n  edrill pullback crossing.toml --json"
 )]
 pub struct Args {
     /// Scenario file (TOML) with `[crossing.pipe]`; default: the embedded `crossing` example.
@@ -21,73 +20,8 @@ pub struct Args {
     pub out: crate::output::Outputs,
 }
 
-/// Water ballast in the pipe.
-#[derive(Serialize)]
-pub struct Ballast {
-    /// The pipe filled with water while it is pulled, N.
-    pub peak_pull_n: f64,
-    /// It lowers the peak pull.
-    pub lowers_pull: bool,
-}
-
-/// What `edrill pullback --json` prints; each field's name ends in its unit (SI).
-#[derive(Serialize)]
-pub struct Report {
-    pub scenario: String,
-    pub pipe: PipeSpec,
-    pub duration_s: f64,
-    pub bend_radius_m: f64,
-    pub hole_diameter_m: f64,
-    pub net_buoyancy_n_per_m: f64,
-    #[serde(flatten)]
-    pub check: PullbackCheck,
-    pub rig: Option<RigPull>,
-    pub ballast: Option<Ballast>,
-    pub warnings: Vec<String>,
-}
-
-/// The scenario's pullback by ASTM F1962 (`[crossing.pipe]`, `[crossing.pullback]`), the rig's
-/// side and the ballast.
-pub fn compute(s: &edrill_scenario::Scenario) -> Result<Report> {
-    let spec = s.crossing.pullback.as_ref().ok_or_else(|| {
-        anyhow!(
-            "the scenario has no product pipe: add [crossing.pipe] (see `edrill example crossing`)"
-        )
-    })?;
-    let check = check_pullback(&spec.check)?;
-    let rig = s
-        .rig_pull_input()
-        .map(|input| rig_pull(&input, &check))
-        .transpose()?;
-    let ballast = match spec.check.pullback.pipe.fill {
-        PipeFill::Empty => {
-            let mut filled = spec.check;
-            filled.pullback.pipe.fill = PipeFill::Filled { density: 1000.0 };
-            let peak = check_pullback(&filled)?.peak_pull_n;
-            Some(Ballast {
-                peak_pull_n: peak,
-                lowers_pull: peak < check.peak_pull_n,
-            })
-        }
-        PipeFill::Filled { .. } => None,
-    };
-    let loads = edrill::pullback::Pullback::new(spec.check.pullback)?.loads();
-    Ok(Report {
-        scenario: s.name.clone(),
-        pipe: spec.check.pipe,
-        duration_s: spec.check.duration,
-        bend_radius_m: spec.check.bend_radius,
-        hole_diameter_m: spec.check.pullback.hole_diameter,
-        net_buoyancy_n_per_m: loads.net_buoyancy,
-        check,
-        rig,
-        ballast,
-        warnings: s.warnings.clone(),
-    })
-}
-
 /// The pull along the bore: F1962's tension and the pull with the hydrokinetic drag.
-pub fn figure(report: &Report) -> Figure {
+pub fn figure(report: &PullbackReport) -> Figure {
     let series = |label: &str, f: fn(&edrill::pipe::PullRow) -> f64| Series {
         label: label.into(),
         points: report
@@ -112,8 +46,9 @@ pub fn figure(report: &Report) -> Figure {
 
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
-    let s = super::scenario_or(args.file.as_deref(), "crossing")?;
-    let report = compute(&s)?;
+    let study = super::study_or(args.file.as_deref(), "crossing")?;
+    let report = study.pullback()?;
+    let s = study.scenario();
     let check = &report.check;
     if let Some(path) = &args.out.csv {
         write_csv(path, &check.profile)?;

@@ -37,9 +37,20 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
 
-use super::{battery, envelope, frac_out, plan, pullback, run, torque_drag};
+use super::{envelope, frac_out, plan, pullback, run, torque_drag};
+use edrill_study::Study;
+use edrill_study::battery::BatteryOptions;
+use edrill_study::envelope::EnvelopeStudy;
+use edrill_study::frac_out::FracOutReport;
+use edrill_study::job::JobReport;
+use edrill_study::plan::PlanReport;
+use edrill_study::pullback::PullbackReport;
+use edrill_study::torque_drag::TorqueDragReport;
 
 #[derive(clap::Args)]
+#[command(
+    after_help = "Examples:\n  edrill report crossing.toml --out crossing.html --png figures"
+)]
 pub struct Args {
     /// Scenario file (TOML) with a `[job]` section; default: the embedded reference job.
     pub file: Option<PathBuf>,
@@ -227,7 +238,7 @@ fn render(page: &Page) -> Result<String> {
 fn scenario_in_words(
     s: &edrill_scenario::Scenario,
     job: &Job,
-    profile: Option<&plan::Report>,
+    profile: Option<&PlanReport>,
 ) -> Section {
     let mut text = Vec::new();
     let length = s.bore.path.length();
@@ -267,7 +278,7 @@ fn scenario_in_words(
         .filter_map(|p| match p {
             Phase::Drilling(pass) => Some(format!(
                 "{}: {} tool, {}, {}",
-                run::kebab(&pass.kind),
+                edrill_study::job::kebab(&pass.kind),
                 q(pass.tool.diameter() * 1e3, "mm"),
                 q(pass.advance * 60.0, "m/min"),
                 q(to_rpm(pass.rotary_speed), "rpm")
@@ -347,7 +358,7 @@ fn scenario_in_words(
 }
 
 /// The job's section: its ending, Figures 15 and 16, Table III and the consumers.
-fn job_section(r: &JobResult, report: &run::Report, figures: &mut Figures) -> Result<Section> {
+fn job_section(r: &JobResult, report: &JobReport, figures: &mut Figures) -> Result<Section> {
     let mut text = vec![match &report.ending {
         Ending::Finished => format!(
             "The job finished in {}, drawing {} (mean {}, peak {}).",
@@ -462,9 +473,9 @@ fn hours(cell: Option<f64>) -> String {
 }
 
 fn battery_section(
-    s: &edrill_scenario::Scenario,
+    study: &Study,
     r: &JobResult,
-    report: &run::Report,
+    report: &JobReport,
     figures: &mut Figures,
     limits: &mut Vec<Limit>,
     quiet: bool,
@@ -486,7 +497,7 @@ fn battery_section(
             },
             pct(low)
         ));
-        let floor = 1.0 - s.battery.pack.depth_of_discharge;
+        let floor = 1.0 - study.scenario().battery.pack.depth_of_discharge;
         let empty = matches!(
             r.ending,
             Ending::Interrupted(edrill::mission::Interruption::BatteryEmpty)
@@ -504,9 +515,10 @@ fn battery_section(
             "The pack's state of charge over the job.".into(),
         )?);
     }
-    let Some((tables, _)) = battery::job_tables(s, None, quiet)? else {
-        return Ok(section);
-    };
+    let tables = study.battery(
+        &BatteryOptions::default(),
+        &mut super::Bar::new(quiet, "job"),
+    )?;
     let t = tables.table();
     let mut table = Table {
         id: "autonomy".into(),
@@ -583,7 +595,7 @@ fn battery_section(
     Ok(section)
 }
 
-fn torque_drag_section(td: &torque_drag::Report, figures: &mut Figures) -> Result<Section> {
+fn torque_drag_section(td: &TorqueDragReport, figures: &mut Figures) -> Result<Section> {
     let rows = [
         (
             "axial force at the rig (tension +)",
@@ -616,8 +628,8 @@ fn torque_drag_section(td: &torque_drag::Report, figures: &mut Figures) -> Resul
         text: vec![format!(
             "Soft-string torque & drag ({} model) at the scenario's [operation] ({}), {} of \
              string in the hole, integrated from the tool to the rig.",
-            run::kebab(&td.model),
-            run::kebab(&td.motion),
+            edrill_study::job::kebab(&td.model),
+            edrill_study::job::kebab(&td.motion),
             q(td.string_length_m, "m")
         )],
         tables: vec![Table {
@@ -635,7 +647,7 @@ fn torque_drag_section(td: &torque_drag::Report, figures: &mut Figures) -> Resul
 }
 
 fn envelope_section(
-    computed: &envelope::Computed,
+    computed: &EnvelopeStudy,
     figures: &mut Figures,
     limits: &mut Vec<Limit>,
 ) -> Result<Section> {
@@ -694,7 +706,7 @@ fn envelope_section(
         tables: vec![table],
         figures: vec![figures.add(
             "envelope",
-            &computed.figure(),
+            &envelope::figure(computed),
             "Feasible regions over (rotary speed, advance), their boundaries by constraint and \
              the best point of each."
                 .into(),
@@ -703,7 +715,7 @@ fn envelope_section(
 }
 
 fn pullback_section(
-    p: &pullback::Report,
+    p: &PullbackReport,
     figures: &mut Figures,
     limits: &mut Vec<Limit>,
 ) -> Result<Section> {
@@ -814,7 +826,7 @@ fn pullback_section(
 }
 
 fn frac_out_section(
-    f: &frac_out::Report,
+    f: &FracOutReport,
     figures: &mut Figures,
     limits: &mut Vec<Limit>,
 ) -> Result<Section> {
@@ -878,7 +890,7 @@ fn frac_out_section(
 
 fn profile_section(
     s: &edrill_scenario::Scenario,
-    p: &plan::Report,
+    p: &PlanReport,
     figures: &mut Figures,
     limits: &mut Vec<Limit>,
 ) -> Result<Section> {
@@ -984,15 +996,14 @@ fn add_section(
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let s = super::scenario(args.file.as_deref())?;
-    let mut warnings: Vec<String> = s.warnings.clone();
-    let frac_warnings = frac_out::warnings(&s);
-    for w in &frac_warnings {
+    let study = super::study(args.file.as_deref())?;
+    let s = study.scenario();
+    for w in study.frac_out_warnings() {
         eprintln!("warning: {w}");
     }
-    warnings.extend(frac_warnings);
-    let (job, r) = run::simulate_quiet(&s, args.quiet)?;
-    let report = run::summary(&s, &r);
+    let ran = study.run(&mut super::Bar::new(args.quiet, "job"))?;
+    let (job, r, report) = (&ran.job, &ran.result, &ran.report);
+    let mut warnings: Vec<String> = report.warnings.iter().map(|w| w.to_string()).collect();
     let mut figures = Figures {
         png: args.png.is_some(),
         drawn: Vec::new(),
@@ -1000,16 +1011,16 @@ pub fn run(args: &Args) -> Result<()> {
     let mut limits = Vec::new();
     let mut sections = Vec::new();
 
-    let profile = plan::compute(&s);
-    sections.push(scenario_in_words(&s, &job, profile.as_ref().ok()));
+    let profile = study.plan();
+    sections.push(scenario_in_words(s, job, profile.as_ref().ok()));
     let made = match &profile {
-        Ok(p) => profile_section(&s, p, &mut figures, &mut limits),
+        Ok(p) => profile_section(s, p, &mut figures, &mut limits),
         Err(e) => Err(anyhow::anyhow!("{e:#}")),
     };
     add_section(&mut sections, &mut warnings, "profile", "The bore", made);
 
     // The job's own limits: how close the rotary, mast and pump came, and what stopped it.
-    let f = JobFigures::of(&job, &r);
+    let f = JobFigures::of(job, r);
     for (name, used) in [
         ("rotary torque", f.limit_use.rotary),
         ("mast force", f.limit_use.mast),
@@ -1028,9 +1039,9 @@ pub fn run(args: &Args) -> Result<()> {
             bound: true,
         });
     }
-    let made = job_section(&r, &report, &mut figures);
+    let made = job_section(r, report, &mut figures);
     add_section(&mut sections, &mut warnings, "job", "The job", made);
-    let made = battery_section(&s, &r, &report, &mut figures, &mut limits, args.quiet);
+    let made = battery_section(&study, r, report, &mut figures, &mut limits, args.quiet);
     add_section(&mut sections, &mut warnings, "battery", "The battery", made);
     if let Some(d) = &report.dynamic_strokes {
         sections.push(dynamic_section(d));
@@ -1041,7 +1052,8 @@ pub fn run(args: &Args) -> Result<()> {
             ));
         }
     }
-    let made = torque_drag::compute(&s).and_then(|td| torque_drag_section(&td, &mut figures));
+    let made = (study.torque_drag().map_err(anyhow::Error::from))
+        .and_then(|td| torque_drag_section(&td, &mut figures));
     add_section(
         &mut sections,
         &mut warnings,
@@ -1050,7 +1062,8 @@ pub fn run(args: &Args) -> Result<()> {
         made,
     );
     if s.power.is_some() {
-        let made = envelope::compute(&s, &[], &[], &mut |_| {})
+        let made = (study.envelope(&[], &[], &mut edrill_study::Quiet))
+            .map_err(anyhow::Error::from)
             .and_then(|e| envelope_section(&e, &mut figures, &mut limits));
         add_section(
             &mut sections,
@@ -1061,8 +1074,8 @@ pub fn run(args: &Args) -> Result<()> {
         );
     }
     if s.crossing.pullback.is_some() {
-        let made =
-            pullback::compute(&s).and_then(|p| pullback_section(&p, &mut figures, &mut limits));
+        let made = (study.pullback().map_err(anyhow::Error::from))
+            .and_then(|p| pullback_section(&p, &mut figures, &mut limits));
         add_section(
             &mut sections,
             &mut warnings,
@@ -1072,8 +1085,8 @@ pub fn run(args: &Args) -> Result<()> {
         );
     }
     if s.crossing.frac_out.is_some() {
-        let made =
-            frac_out::compute(&s).and_then(|f| frac_out_section(&f, &mut figures, &mut limits));
+        let made = (study.frac_out().map_err(anyhow::Error::from))
+            .and_then(|f| frac_out_section(&f, &mut figures, &mut limits));
         add_section(&mut sections, &mut warnings, "frac-out", "Frac-out", made);
     }
 

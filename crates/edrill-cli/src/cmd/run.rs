@@ -2,14 +2,14 @@
 
 use crate::output::{FileSet, csv_rows, print_json};
 use crate::plot::{Drawing, Figure, Panel, Series};
-use anyhow::{Context, Result, anyhow};
-use edrill::mission::{Consumers, Ending, Job, JobResult, ProfileStep};
-use edrill::units::to_rpm;
-use serde::Serialize;
+use anyhow::{Context, Result};
+use edrill::mission::{Ending, JobResult, ProfileStep};
+use edrill_study::job::JobStudy;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Default)]
+#[command(after_help = "Examples:\n  edrill\n  edrill run job.toml --out job --png")]
 pub struct Args {
     /// Scenario file (TOML) with a `[job]` section; default: the embedded reference job.
     pub file: Option<PathBuf>,
@@ -27,169 +27,16 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// One phase's row of the energy table (the paper's Table III) and of phases.csv.
-#[derive(Serialize)]
-pub struct PhaseRow {
-    /// The phase's kind, kebab case (`pilot-bore`).
-    pub name: String,
-    pub start_h: f64,
-    pub duration_h: f64,
-    pub energy_kwh: f64,
-    /// Mean power, kW: the paper's "hourly energy", kWh/h.
-    pub mean_power_kw: f64,
-    /// Largest energy drawn in any one hour of the phase, kWh.
-    pub max_hourly_kwh: f64,
-    pub peak_power_kw: f64,
-    pub rods_handled: usize,
-}
-
-/// Energy of each consumer, kWh.
-#[derive(Serialize)]
-pub struct ConsumersKwh {
-    pub rotary: f64,
-    pub mast: f64,
-    pub pump: f64,
-    pub traction: f64,
-    pub auxiliaries: f64,
-    pub drive_losses: f64,
-}
-
-impl ConsumersKwh {
-    fn from(c: &Consumers, scale: f64) -> Self {
-        Self {
-            rotary: c.rotary * scale,
-            mast: c.mast * scale,
-            pump: c.pump * scale,
-            traction: c.traction * scale,
-            auxiliaries: c.auxiliaries * scale,
-            drive_losses: c.drive_losses * scale,
-        }
-    }
-}
-
-/// What `edrill run --json` prints: the job's totals, its phases and its consumers. Each
-/// field's name ends in its unit (`_h`, `_kwh`, `_kw`); states of charge are fractions.
-#[derive(Serialize)]
-pub struct Report {
-    pub scenario: String,
-    pub ending: Ending,
-    pub duration_h: f64,
-    pub energy_kwh: f64,
-    pub mean_power_kw: f64,
-    pub peak_power_kw: f64,
-    pub energy_by_consumer_kwh: ConsumersKwh,
-    /// Battery: nominal energy, floating charge, state of charge at the end and at its lowest.
-    pub battery_kwh: f64,
-    pub charger_kw: f64,
-    pub final_state_of_charge: Option<f64>,
-    pub lowest_state_of_charge: Option<f64>,
-    pub phases: Vec<PhaseRow>,
-    /// The dynamic string's strokes: how many, how many oscillated, the worst severity.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub dynamic_strokes: Option<edrill::mission::DynamicStrokes>,
-}
-
-/// One row of power.csv.
-#[derive(Serialize)]
-struct PowerRow {
-    t_s: f64,
-    phase: String,
-    activity: String,
-    tool_position_m: f64,
-    mast_position_m: f64,
-    axial_speed_m_per_min: f64,
-    rotary_speed_rpm: f64,
-    rig_force_kn: f64,
-    rig_torque_nm: f64,
-    pump_pressure_bar: f64,
-    flow_l_per_min: f64,
-    rotary_kw: f64,
-    mast_kw: f64,
-    pump_kw: f64,
-    rotary_electrical_kw: f64,
-    mast_electrical_kw: f64,
-    pump_electrical_kw: f64,
-    traction_kw: f64,
-    auxiliaries_kw: f64,
-    drive_losses_kw: f64,
-    total_kw: f64,
-    state_of_charge: Option<f64>,
-}
-
-/// A serialisable value's name as JSON writes it (`pilot-bore`).
-pub fn kebab<T: Serialize>(v: &T) -> String {
-    serde_json::to_value(v)
-        .ok()
-        .map(|v| match v {
-            serde_json::Value::String(s) => s,
-            other => other.to_string(),
-        })
-        .unwrap_or_default()
-}
-
-/// The scenario's job, simulated on its battery.
-pub fn simulate(s: &edrill_scenario::Scenario) -> Result<(Job, JobResult)> {
-    simulate_quiet(s, true)
-}
-
-/// As [`simulate`], with a progress bar on stderr unless `quiet`.
-pub fn simulate_quiet(s: &edrill_scenario::Scenario, quiet: bool) -> Result<(Job, JobResult)> {
-    let job = s.job().ok_or_else(|| {
-        anyhow!(
-            "{}: the scenario has no [job] section (see `edrill example reference`)",
-            s.name
-        )
-    })?;
-    let mut pack = s.battery()?;
-    let r = super::simulate_job(&job, Some(&mut pack), quiet)?;
-    Ok((job, r))
-}
-
-/// The job's totals, phases and consumers as `edrill run --json` prints them.
-pub fn summary(s: &edrill_scenario::Scenario, r: &JobResult) -> Report {
-    let kwh = 1.0 / 3.6e6;
-    let phases: Vec<PhaseRow> = r
-        .phases
-        .iter()
-        .map(|p| PhaseRow {
-            name: kebab(&p.kind),
-            start_h: p.start / 3600.0,
-            duration_h: p.duration / 3600.0,
-            energy_kwh: p.energy * kwh,
-            mean_power_kw: p.mean_power / 1e3,
-            max_hourly_kwh: p.max_hourly_energy * kwh,
-            peak_power_kw: p.peak_power / 1e3,
-            rods_handled: p.rods_handled,
-        })
-        .collect();
-    let duration = r.duration();
-    Report {
-        scenario: s.name.clone(),
-        ending: r.ending.clone(),
-        duration_h: duration / 3600.0,
-        energy_kwh: r.energy() * kwh,
-        mean_power_kw: r.mean_power() / 1e3,
-        peak_power_kw: r.peak_power() / 1e3,
-        energy_by_consumer_kwh: ConsumersKwh::from(&r.energy_by_consumer(), kwh),
-        battery_kwh: s.battery.pack.nominal_energy * kwh,
-        charger_kw: s.battery.charger.power / 1e3,
-        final_state_of_charge: r.final_state_of_charge(),
-        lowest_state_of_charge: r.lowest_state_of_charge(),
-        phases,
-        dynamic_strokes: r.dynamic_strokes,
-    }
-}
-
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
-    let s = super::scenario(args.file.as_deref())?;
-    for w in super::frac_out::warnings(&s) {
+    let study = super::study(args.file.as_deref())?;
+    for w in study.frac_out_warnings() {
         eprintln!("warning: {w}");
     }
-    let (job, r) = simulate_quiet(&s, args.quiet)?;
-    let report = summary(&s, &r);
+    let ran = study.run(&mut super::Bar::new(args.quiet, "job"))?;
+    let (s, r, report) = (study.scenario(), &ran.result, &ran.report);
     if let Some(dir) = &args.out {
-        write_outputs(dir, &s.name, &job.rig, &r, &report, args.png)?;
+        write_outputs(dir, &ran, args.png)?;
     }
     if args.json {
         return print_json(&report);
@@ -277,44 +124,10 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-fn write_outputs(
-    dir: &Path,
-    name: &str,
-    rig: &edrill::rig::Rig,
-    r: &JobResult,
-    report: &Report,
-    png: bool,
-) -> Result<()> {
+fn write_outputs(dir: &Path, ran: &JobStudy, png: bool) -> Result<()> {
+    let (name, r, report) = (&ran.report.scenario, &ran.result, &ran.report);
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let rows: Vec<PowerRow> = r
-        .samples
-        .iter()
-        .map(|s| (s, s.power.drive_inputs(rig)))
-        .map(|(s, inputs)| PowerRow {
-            t_s: s.t,
-            phase: kebab(&r.plan[s.phase]),
-            activity: kebab(&s.activity),
-            tool_position_m: s.tool_position,
-            mast_position_m: s.mast_position,
-            axial_speed_m_per_min: s.axial_speed * 60.0,
-            rotary_speed_rpm: to_rpm(s.rotary_speed),
-            rig_force_kn: s.rig_force / 1e3,
-            rig_torque_nm: s.rig_torque,
-            pump_pressure_bar: s.pump_pressure / 1e5,
-            flow_l_per_min: s.flow * 6e4,
-            rotary_kw: s.power.rotary / 1e3,
-            mast_kw: s.power.mast / 1e3,
-            pump_kw: s.power.pump / 1e3,
-            rotary_electrical_kw: inputs.rotary / 1e3,
-            mast_electrical_kw: inputs.mast / 1e3,
-            pump_electrical_kw: inputs.pump / 1e3,
-            traction_kw: s.power.traction / 1e3,
-            auxiliaries_kw: s.power.auxiliaries / 1e3,
-            drive_losses_kw: s.power.drive_losses / 1e3,
-            total_kw: s.power.total() / 1e3,
-            state_of_charge: s.state_of_charge,
-        })
-        .collect();
+    let rows = ran.power_rows();
     // The files are written to temporaries, then renamed together: a failure leaves the
     // folder's previous set.
     let mut set = FileSet::default();
@@ -404,7 +217,7 @@ pub fn mast_figure(r: &JobResult, name: &str) -> Option<Figure> {
     Some(Figure::new(
         format!(
             "Mast run, first hour of {}: {name}",
-            kebab(&r.phases[i].kind)
+            edrill_study::job::kebab(&r.phases[i].kind)
         ),
         "time from the start of the phase [min]",
         vec![

@@ -5,9 +5,10 @@ use crate::output::{FileSet, stdout};
 use anyhow::{Context, Result, anyhow, bail};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
-use edrill::explore::{self, JobFigures, PHASE_KINDS};
-use edrill_scenario::sweep::{Case, Cell, Sweep};
-use rayon::prelude::*;
+use edrill_scenario::sweep::{Cell, Sweep};
+use edrill_study::sweep::{
+    PHASE_COLUMNS, SweepRow, SweepSummary, results, run_cases, shard_cases, summary,
+};
 use std::collections::HashMap;
 use std::io::Write;
 use std::path::PathBuf;
@@ -27,7 +28,7 @@ reaming_kwh, pullback_kwh, uninstall_kwh). Each Parquet field carries its unit i
 Shards: `--shard i/n` runs the cases i, i+n, i+2n, ... (1-based), the same in every run; without \
 it, JOB_COMPLETION_INDEX (Kubernetes Indexed Job, 0-based) or SLURM_ARRAY_TASK_ID (minus \
 SLURM_ARRAY_TASK_MIN) give i, and `--shards n` or SLURM_ARRAY_TASK_COUNT give n. Each shard \
-writes DIR/sweep-IIII-of-NNNN.parquet; together they are the unsharded run, row for row.")]
+writes DIR/sweep-IIII-of-NNNN.parquet; together they are the unsharded run, row for row.\n\nExamples:\n  edrill sweep scenarios/sweep.toml --out sweep\n  edrill sweep scenarios/sweep.toml --out sweep --shard 2/4 --csv")]
 pub struct Args {
     /// Sweep file (TOML): `scenario`, `sampling`, `cases`, `seed` and `[[parameter]]` tables.
     pub spec: PathBuf,
@@ -112,61 +113,8 @@ fn shard(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<(usize, us
     }
 }
 
-/// One case's results.
-struct Row {
-    case: usize,
-    inputs: Vec<Cell>,
-    figures: JobFigures,
-}
-
-/// The job of one case, simulated on its battery.
-fn run_case(sweep: &Sweep, case: &Case) -> Result<Row> {
-    let s = sweep.scenario(case)?;
-    let (job, result) = super::run::simulate(&s)
-        .with_context(|| format!("case {} ({})", case.number, sweep.describe(case)))?;
-    Ok(Row {
-        case: case.number,
-        inputs: sweep
-            .parameters
-            .iter()
-            .zip(&case.values)
-            .map(|(p, v)| p.cell(v))
-            .collect(),
-        figures: JobFigures::of(&job, &result),
-    })
-}
-
-/// A result column: name, unit, and its value in a row.
-type Getter = fn(&JobFigures) -> Option<f64>;
-
-fn results() -> Vec<(&'static str, &'static str, Getter)> {
-    vec![
-        ("duration_h", "h", |f| Some(f.duration / 3600.0)),
-        ("energy_kwh", "kWh", |f| Some(f.energy / 3.6e6)),
-        ("mean_power_kw", "kW", |f| Some(f.mean_power / 1e3)),
-        ("peak_power_kw", "kW", |f| Some(f.peak_power / 1e3)),
-        ("lowest_soc", "1", |f| f.lowest_state_of_charge),
-        ("final_soc", "1", |f| f.final_state_of_charge),
-        ("rotary_use", "1", |f| Some(f.limit_use.rotary)),
-        ("mast_use", "1", |f| Some(f.limit_use.mast)),
-        ("pump_use", "1", |f| Some(f.limit_use.pump)),
-    ]
-}
-
-/// The energy-per-phase columns' names, in [`PHASE_KINDS`]' order.
-const PHASE_COLUMNS: [&str; 6] = [
-    "installation_kwh",
-    "pilot_bore_kwh",
-    "tool_change_kwh",
-    "reaming_kwh",
-    "pullback_kwh",
-    "uninstall_kwh",
-];
-
-const _: () = assert!(PHASE_COLUMNS.len() == PHASE_KINDS.len());
-
 /// The rows as one Arrow batch, units in each field's metadata.
-fn batch(sweep: &Sweep, rows: &[Row], shard: (usize, usize)) -> Result<RecordBatch> {
+fn batch(sweep: &Sweep, rows: &[SweepRow], shard: (usize, usize)) -> Result<RecordBatch> {
     let unit = |u: &str| HashMap::from([("unit".to_string(), u.to_string())]);
     let mut fields = vec![Field::new("case", DataType::UInt64, false)];
     let mut columns: Vec<ArrayRef> = vec![Arc::new(UInt64Array::from_iter_values(
@@ -304,118 +252,6 @@ fn csv_bytes(batch: &RecordBatch) -> Result<Vec<u8>> {
     w.into_inner().map_err(|e| anyhow!("{e}"))
 }
 
-#[derive(serde::Serialize)]
-struct Distribution {
-    result: &'static str,
-    unit: &'static str,
-    cases: usize,
-    mean: f64,
-    p5: f64,
-    p50: f64,
-    p95: f64,
-    min: f64,
-    max: f64,
-    /// Spearman's ρ of each numeric input with this result, strongest first.
-    moved_by: Vec<(String, f64)>,
-}
-
-#[derive(serde::Serialize)]
-struct Summary<'a> {
-    sweep: &'a str,
-    scenario: &'a str,
-    sampling: &'static str,
-    seed: u64,
-    shard: String,
-    cases: usize,
-    finished: usize,
-    interrupted: BTreeCount,
-    results: Vec<Distribution>,
-    files: Vec<String>,
-}
-
-/// How many cases stopped for each reason.
-type BTreeCount = std::collections::BTreeMap<&'static str, usize>;
-
-fn summary<'a>(
-    sweep: &'a Sweep,
-    rows: &[Row],
-    shard: (usize, usize),
-    files: Vec<String>,
-) -> Summary<'a> {
-    let mut interrupted = BTreeCount::new();
-    for r in rows {
-        if let Some(why) = r.figures.reason {
-            *interrupted.entry(why).or_default() += 1;
-        }
-    }
-    let inputs: Vec<(String, Vec<f64>)> = sweep
-        .parameters
-        .iter()
-        .enumerate()
-        .filter_map(|(k, p)| {
-            rows.iter()
-                .map(|r| match r.inputs[k] {
-                    Cell::Number(x) => Some(x),
-                    Cell::Text(_) => None,
-                })
-                .collect::<Option<Vec<f64>>>()
-                .map(|x| (p.path.clone(), x))
-        })
-        .collect();
-    let results = results()
-        .into_iter()
-        .filter_map(|(name, unit, get)| {
-            let pairs: Vec<(usize, f64)> = rows
-                .iter()
-                .enumerate()
-                .filter_map(|(i, r)| get(&r.figures).map(|v| (i, v)))
-                .collect();
-            let mut sorted: Vec<f64> = pairs.iter().map(|p| p.1).collect();
-            if sorted.is_empty() {
-                return None;
-            }
-            sorted.sort_by(f64::total_cmp);
-            let (lo, hi) = (sorted[0], sorted[sorted.len() - 1]);
-            // A result that does not move (but for rounding) is moved by nothing.
-            let moves = hi - lo > 1e-9 * lo.abs().max(hi.abs());
-            let y: Vec<f64> = pairs.iter().map(|p| p.1).collect();
-            let mut moved_by: Vec<(String, f64)> = inputs
-                .iter()
-                .filter(|_| moves)
-                .filter_map(|(path, x)| {
-                    let x: Vec<f64> = pairs.iter().map(|p| x[p.0]).collect();
-                    explore::spearman(&x, &y).map(|rho| (path.clone(), rho))
-                })
-                .collect();
-            moved_by.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
-            Some(Distribution {
-                result: name,
-                unit,
-                cases: sorted.len(),
-                mean: sorted.iter().sum::<f64>() / sorted.len() as f64,
-                p5: explore::quantile(&sorted, 0.05),
-                p50: explore::quantile(&sorted, 0.5),
-                p95: explore::quantile(&sorted, 0.95),
-                min: sorted[0],
-                max: sorted[sorted.len() - 1],
-                moved_by,
-            })
-        })
-        .collect();
-    Summary {
-        sweep: &sweep.name,
-        scenario: &sweep.base_name,
-        sampling: sweep.sampling_name(),
-        seed: sweep.seed,
-        shard: format!("{}/{}", shard.0, shard.1),
-        cases: rows.len(),
-        finished: rows.iter().filter(|r| r.figures.finished).count(),
-        interrupted,
-        results,
-        files,
-    }
-}
-
 pub fn run(args: &Args) -> Result<()> {
     run_with_env(args, &|k| std::env::var(k).ok())
 }
@@ -423,29 +259,11 @@ pub fn run(args: &Args) -> Result<()> {
 fn run_with_env(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<()> {
     let shard = shard(args, env)?;
     let sweep = edrill_scenario::sweep::load(&args.spec)?;
-    let cases: Vec<&Case> = sweep
-        .cases
-        .iter()
-        .filter(|c| (c.number - 1) % shard.1 == shard.0 - 1)
-        .collect();
-    // Every case is validated before any runs: a bad one is refused at once, nothing written.
-    if let Some((_, e)) = cases
-        .par_iter()
-        .filter_map(|c| sweep.scenario(c).err().map(|e| (c.number, e)))
-        .min_by_key(|(number, _)| *number)
-    {
-        return Err(e.into());
-    }
+    let cases = shard_cases(&sweep, shard);
     let bar = crate::output::progress(cases.len(), args.quiet, "sweep");
-    let rows: Vec<Row> = cases
-        .par_iter()
-        .map(|c| {
-            let row = run_case(&sweep, c);
-            bar.inc(1);
-            row
-        })
-        .collect::<Result<_>>()?;
+    let rows = run_cases(&sweep, &cases, &|done| bar.set_position(done as u64));
     bar.finish_and_clear();
+    let rows = rows?;
     let mut files = vec![];
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
@@ -461,14 +279,26 @@ fn run_with_env(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<()>
         set.commit()?;
         files.push(path.display().to_string());
     }
-    let summary = summary(&sweep, &rows, shard, files);
+    let summary = Summary {
+        summary: summary(&sweep, &rows, shard),
+        files,
+    };
     if args.json {
         return crate::output::print_json(&summary);
     }
     print_summary(&summary)
 }
 
-fn print_summary(s: &Summary) -> Result<()> {
+/// What `edrill sweep --json` prints: the summary and the files written.
+#[derive(serde::Serialize)]
+struct Summary<'a> {
+    #[serde(flatten)]
+    summary: SweepSummary<'a>,
+    files: Vec<String>,
+}
+
+fn print_summary(summary: &Summary) -> Result<()> {
+    let (s, files) = (&summary.summary, &summary.files);
     let mut out = stdout();
     writeln!(
         out,
@@ -518,7 +348,7 @@ fn print_summary(s: &Summary) -> Result<()> {
             moved.join(", ")
         )?;
     }
-    for f in &s.files {
+    for f in files {
         writeln!(out, "  wrote {f}")?;
     }
     Ok(())

@@ -3,15 +3,15 @@
 use crate::output::{print_json, write_csv};
 use crate::plot::{Figure, Panel, Series};
 use anyhow::Result;
-use edrill::friction::{StationLoad, TorqueDrag, torque_drag};
+use edrill::friction::StationLoad;
 use edrill::units::to_rpm;
-use serde::Serialize;
+use edrill_study::torque_drag::TorqueDragReport;
 use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
 #[command(
-    after_help = "CSV: one row per station (s, axial force, torque, normal force). SVG: force, torque and normal force along the bore."
+    after_help = "CSV: one row per station (s, axial force, torque, normal force). SVG: force, torque and normal force along the bore.\n\nExamples:\n  edrill torque-drag --csv loads.csv --svg loads.svg"
 )]
 pub struct Args {
     /// Scenario file (TOML); default: the embedded reference job.
@@ -20,57 +20,8 @@ pub struct Args {
     pub out: crate::output::Outputs,
 }
 
-/// What `edrill torque-drag --json` prints: the loads at the rig (SI) and along the string.
-/// Each field's name ends in its unit (`_m`, `_n`, `_nm`, `_w`).
-#[derive(Serialize)]
-pub struct Report {
-    pub scenario: String,
-    pub model: edrill::friction::Model,
-    pub motion: edrill_scenario::Motion,
-    pub string_length_m: f64,
-    /// Tension positive.
-    pub rig_axial_force_n: f64,
-    pub rig_torque_nm: f64,
-    pub rig_drag_force_n: f64,
-    pub rig_friction_torque_nm: f64,
-    pub friction_power_mast_w: f64,
-    pub friction_power_rotary_w: f64,
-    pub mast_power_w: f64,
-    pub rotary_power_w: f64,
-    pub max_normal_force_n_per_m: f64,
-    pub warnings: Vec<String>,
-    pub stations: Vec<StationLoad>,
-}
-
-/// Soft-string torque & drag of the scenario's `[operation]` from the tool to the rig.
-pub fn compute(s: &edrill_scenario::Scenario) -> Result<Report> {
-    let input = s.torque_drag_input();
-    let geometry = s.string_geometry()?;
-    let TorqueDrag { stations, rig } = torque_drag(&geometry, &input);
-    Ok(Report {
-        scenario: s.name.clone(),
-        model: input.string.model,
-        motion: s.operation.motion,
-        string_length_m: geometry.length(),
-        rig_axial_force_n: rig.axial_force,
-        rig_torque_nm: rig.torque,
-        rig_drag_force_n: rig.drag_force,
-        rig_friction_torque_nm: rig.friction_torque,
-        friction_power_mast_w: rig.friction_power_mast,
-        friction_power_rotary_w: rig.friction_power_rotary,
-        mast_power_w: rig.axial_force * input.axial_speed,
-        rotary_power_w: rig.torque * input.rotary_speed,
-        max_normal_force_n_per_m: stations
-            .iter()
-            .map(|st| st.normal_force_n_per_m)
-            .fold(0.0, f64::max),
-        warnings: s.warnings.clone(),
-        stations,
-    })
-}
-
 /// Axial force, torque and wall normal force along the string.
-pub fn figure(report: &Report) -> Figure {
+pub fn figure(report: &TorqueDragReport) -> Figure {
     let series = |label: &str, f: fn(&StationLoad) -> f64| Series {
         label: label.to_string(),
         points: report.stations.iter().map(|st| (st.s_m, f(st))).collect(),
@@ -99,9 +50,10 @@ pub fn figure(report: &Report) -> Figure {
 
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
-    let s = super::scenario(args.file.as_deref())?;
+    let study = super::study(args.file.as_deref())?;
+    let s = study.scenario();
     let input = s.torque_drag_input();
-    let report = compute(&s)?;
+    let report = study.torque_drag()?;
     if let Some(path) = &args.out.csv {
         write_csv(path, &report.stations)?;
     }

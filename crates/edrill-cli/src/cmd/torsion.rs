@@ -5,16 +5,15 @@
 
 use crate::output::{print_json, write_csv};
 use crate::plot::{Figure, Panel, Series};
-use anyhow::{Result, anyhow};
-use edrill::torsion::{Energies, Stability, TorsionSample, simulate_observed, stability};
+use anyhow::Result;
+use edrill::torsion::TorsionSample;
 use edrill::units::to_rpm;
-use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
 #[command(
-    after_help = "CSV: the time series (speeds, wind-up, torques, advance, powers). SVG: speeds, wind-up, torque and advance over time."
+    after_help = "CSV: the time series (speeds, wind-up, torques, advance, powers). SVG: speeds, wind-up, torque and advance over time.\n\nExamples:\n  edrill torsion\n  edrill example blockage > blockage.toml\n  edrill torsion blockage.toml --svg blockage.svg"
 )]
 pub struct Args {
     /// Scenario file (TOML) with a reaming operation; default: the embedded `reaming-200m`.
@@ -26,62 +25,12 @@ pub struct Args {
     pub quiet: bool,
 }
 
-#[derive(Serialize)]
-struct Report<'a> {
-    scenario: &'a str,
-    elements: usize,
-    string_length_m: f64,
-    natural_frequencies_hz: &'a [f64],
-    stalled: bool,
-    /// `null` when the tool does not stall.
-    time_to_stall_s: Option<f64>,
-    max_windup_rad: f64,
-    mean_rotary_power_w: f64,
-    /// Linear stability of the steady ream (`null` when no steady operating point was found,
-    /// with the reason in `stability_error`).
-    stability: Option<Stability>,
-    stability_error: Option<String>,
-    energies: Energies,
-    solver_steps: usize,
-    samples: &'a [TorsionSample],
-}
-
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
-    let s = match &args.file {
-        Some(path) => super::scenario(Some(path))?,
-        None => {
-            let e = edrill_scenario::example("reaming-200m").expect("embedded");
-            edrill_scenario::parse_str(e.name, e.text, None)?
-        }
-    };
-    let case = s.torsion_case().map_err(|e| anyhow!("{}: {e}", s.name))?;
-    let input = case.input()?;
-    let bar = crate::output::progress_share(args.quiet, "torsion");
-    let run = simulate_observed(&input, &mut |t| {
-        crate::output::set_fraction(&bar, t / input.duration)
-    });
-    bar.finish_and_clear();
-    let run = run?;
-    let (linear, linear_error) = match stability(&input) {
-        Ok(s) => (Some(s), None),
-        Err(e) => (None, Some(e.to_string())),
-    };
-    let report = Report {
-        scenario: &s.name,
-        elements: case.dynamics.elements,
-        string_length_m: case.length()?,
-        natural_frequencies_hz: &run.natural_frequencies_hz,
-        stalled: run.stalled,
-        time_to_stall_s: run.time_to_stall_s,
-        max_windup_rad: run.max_windup_rad,
-        mean_rotary_power_w: run.mean_rotary_power_w,
-        stability: linear,
-        stability_error: linear_error.clone(),
-        energies: run.energies,
-        solver_steps: run.steps,
-        samples: &run.samples,
-    };
+    let study = super::study_or(args.file.as_deref(), "reaming-200m")?;
+    let s = study.scenario();
+    let report = study.torsion(&mut super::Bar::new(args.quiet, "torsion"))?;
+    let run = &report;
     if let Some(path) = &args.out.csv {
         write_csv(path, &run.samples)?;
     }
@@ -147,7 +96,7 @@ pub fn run(args: &Args) -> Result<()> {
         None => writeln!(out, "  the tool does not stall")?,
     }
     writeln!(out, "  largest wind-up {:.2} rad", run.max_windup_rad)?;
-    match (linear, &linear_error) {
+    match (&run.stability, &run.stability_error) {
         (Some(l), _) => writeln!(
             out,
             "  steady ream {}: least stable mode grows at {:.3} 1/s, {:.2} Hz",
@@ -166,8 +115,8 @@ pub fn run(args: &Args) -> Result<()> {
         out,
         "  mean rotary power {:.1} kW over {:.0} s ({} solver steps)",
         run.mean_rotary_power_w / 1e3,
-        input.duration,
-        run.steps
+        run.duration_s,
+        run.solver_steps
     )?;
     if let Some(last) = run.samples.last() {
         writeln!(

@@ -4,17 +4,15 @@
 use crate::output::{print_json, write_csv};
 use crate::plot::{Figure, Panel, Series};
 use anyhow::Result;
-use edrill::tracks::sizing::{Assessment, SlopeLimit, Transit, assess, transit};
-use edrill::tracks::vehicle::{TOP_SPEED_SPEC, TrackSample};
-use edrill::tracks::{SimulationOptions, simulate};
-use edrill_scenario::tracks::{MANOEUVRES, TracksSpec};
-use serde::Serialize;
+use edrill::tracks::vehicle::TrackSample;
+use edrill_scenario::tracks::MANOEUVRES;
+use edrill_study::track::TrackStudy;
 use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Default)]
 #[command(
-    after_help = "CSV: the time series of the manoeuvre. SVG: speeds, slips, forces, torques and power over time."
+    after_help = "CSV: the time series of the manoeuvre. SVG: speeds, slips, forces, torques and power over time.\n\nExamples:\n  edrill track --manoeuvre climb --json"
 )]
 pub struct Args {
     /// Scenario file (TOML); default: the embedded reference job. Without a `[tracks]`
@@ -27,98 +25,16 @@ pub struct Args {
     pub out: crate::output::Outputs,
 }
 
-#[derive(Serialize)]
-struct Report<'a> {
-    scenario: &'a str,
-    vehicle_mass_t: f64,
-    soil: &'a str,
-    soil_source: &'a str,
-    manoeuvre: &'a str,
-    max_slope_percent: f64,
-    slope_limited_by: SlopeLimit,
-    /// `null`: no limit below the vertical.
-    soil_limit_percent: Option<f64>,
-    motor_limit_percent: Option<f64>,
-    standing_limit_percent: Option<f64>,
-    top_speed_km_h: f64,
-    motors_climb_30_percent: bool,
-    motors_reach_5_km_h: bool,
-    motor_torque_needed_for_30_percent_nm: f64,
-    motor_torque_installed_nm: f64,
-    motors_pivot: bool,
-    motor_torque_needed_for_pivot_nm: f64,
-    peak_power_kw: f64,
-    mean_power_kw: f64,
-    energy_kwh: f64,
-    energy_regenerated_kwh: f64,
-    duration_s: f64,
-    rolled_back: bool,
-    overspeed: bool,
-    distance_m: f64,
-    final_speed_km_h: f64,
-    torque_limited_fraction: f64,
-    transit_distance_m: f64,
-    transit_slope_percent: f64,
-    transit: Option<Transit>,
-    transit_refused: Option<String>,
-}
-
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
-    let s = super::scenario(args.file.as_deref())?;
-    let spec = s.tracks.clone().unwrap_or_else(TracksSpec::default);
-    let manoeuvre = spec.manoeuvre(args.manoeuvre.as_deref())?;
-    let assessment: Assessment = assess(&spec.vehicle, &spec.soil)?;
-    let sim = simulate(
-        &spec.vehicle,
-        &spec.soil,
-        &manoeuvre,
-        &SimulationOptions::default(),
-    )?;
-    let (transit_result, transit_refused) = match transit(
-        &spec.vehicle,
-        &spec.soil,
-        spec.climb_slope(),
-        spec.transit_distance,
-        TOP_SPEED_SPEC,
-    ) {
-        Ok(t) => (Some(t), None),
-        Err(e) => (None, Some(e.to_string())),
-    };
-    let g = assessment.gradeability;
-    let report = Report {
-        scenario: &s.name,
-        vehicle_mass_t: spec.vehicle.mass / 1e3,
-        soil: &spec.soil.name,
-        soil_source: spec.soil.source,
-        manoeuvre: &manoeuvre.name,
-        max_slope_percent: g.max_slope_percent,
-        slope_limited_by: g.limit,
-        soil_limit_percent: g.soil_limit_percent,
-        motor_limit_percent: g.motor_limit_percent,
-        standing_limit_percent: g.standing_limit_percent,
-        top_speed_km_h: assessment.top_speed * 3.6,
-        motors_climb_30_percent: assessment.climbs_max_slope,
-        motors_reach_5_km_h: assessment.reaches_top_speed,
-        motor_torque_needed_for_30_percent_nm: assessment.torque_needed_for_max_slope,
-        motor_torque_installed_nm: assessment.torque_installed,
-        motors_pivot: assessment.pivots,
-        motor_torque_needed_for_pivot_nm: assessment.torque_needed_for_pivot,
-        peak_power_kw: sim.peak_power / 1e3,
-        mean_power_kw: sim.mean_power / 1e3,
-        energy_kwh: sim.energy_drawn / 3.6e6,
-        energy_regenerated_kwh: sim.energy_regenerated / 3.6e6,
-        duration_s: sim.duration,
-        rolled_back: sim.rolled_back,
-        overspeed: sim.overspeed,
-        distance_m: sim.distance,
-        final_speed_km_h: sim.final_sample.speed * 3.6,
-        torque_limited_fraction: sim.torque_limited_fraction,
-        transit_distance_m: spec.transit_distance,
-        transit_slope_percent: edrill::tracks::contact::angle_to_grade(spec.climb_slope()),
-        transit: transit_result,
-        transit_refused: transit_refused.clone(),
-    };
+    let study = super::study(args.file.as_deref())?;
+    let s = study.scenario();
+    let TrackStudy {
+        spec,
+        manoeuvre,
+        simulation: sim,
+        report,
+    } = study.track(args.manoeuvre.as_deref())?;
     if let Some(path) = &args.out.csv {
         write_csv(path, &sim.samples)?;
     }
@@ -188,27 +104,29 @@ pub fn run(args: &Args) -> Result<()> {
     writeln!(
         out,
         "  gradeability {:.1} %, limited by the {} (soil {}, motors {}); stands braked on {}",
-        g.max_slope_percent,
-        match g.limit {
-            SlopeLimit::Soil => "soil (tracks saturate)",
-            SlopeLimit::Motors => "motors (torque)",
+        report.max_slope_percent,
+        match report.slope_limited_by {
+            edrill::tracks::sizing::SlopeLimit::Soil => "soil (tracks saturate)",
+            edrill::tracks::sizing::SlopeLimit::Motors => "motors (torque)",
         },
-        percent(g.soil_limit_percent),
-        percent(g.motor_limit_percent),
-        percent(g.standing_limit_percent)
+        percent(report.soil_limit_percent),
+        percent(report.motor_limit_percent),
+        percent(report.standing_limit_percent)
     )?;
     writeln!(
         out,
         "  top speed {:.2} km/h; motor torque for 30 %: {:.1} N·m needed, {:.1} N·m installed",
-        report.top_speed_km_h, assessment.torque_needed_for_max_slope, assessment.torque_installed
+        report.top_speed_km_h,
+        report.motor_torque_needed_for_30_percent_nm,
+        report.motor_torque_installed_nm
     )?;
     writeln!(
         out,
         "  installed motors: 30 % {}, 5 km/h {}, pivot turn {} ({:.1} N·m needed)",
-        yes_no(assessment.climbs_max_slope),
-        yes_no(assessment.reaches_top_speed),
-        yes_no(assessment.pivots),
-        assessment.torque_needed_for_pivot
+        yes_no(report.motors_climb_30_percent),
+        yes_no(report.motors_reach_5_km_h),
+        yes_no(report.motors_pivot),
+        report.motor_torque_needed_for_pivot_nm
     )?;
     writeln!(
         out,
@@ -238,7 +156,7 @@ pub fn run(args: &Args) -> Result<()> {
             sim.duration
         )?;
     }
-    match (&report.transit, &transit_refused) {
+    match (&report.transit, &report.transit_refused) {
         (Some(t), _) => writeln!(
             out,
             "  transit {:.0} m up {:.1} % and back: {:.0} s, {:.4} kWh drawn, {:.4} kWh regenerated",

@@ -1,0 +1,228 @@
+//! `sweep`: the whole job over a sweep's cases (grid, random, Latin hypercube), in parallel on
+//! every core (rayon), one row of figures per case, and the distribution of each result with
+//! the inputs that move it most (Spearman's ρ). Writing the rows (Parquet, CSV) is the face's.
+
+use crate::{Context, Result, Study};
+use edrill::explore::{self, JobFigures, PHASE_KINDS};
+use edrill_scenario::sweep::{Case, Cell, Sweep};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// One case's results.
+#[derive(Debug, Clone)]
+pub struct SweepRow {
+    /// The case's number in the whole sweep, 1-based.
+    pub case: usize,
+    /// Its inputs, one per parameter.
+    pub inputs: Vec<Cell>,
+    /// Its job's figures.
+    pub figures: JobFigures,
+}
+
+/// The job of one case, simulated on its battery.
+fn run_case(sweep: &Sweep, case: &Case) -> Result<SweepRow> {
+    let study = Study::new(sweep.scenario(case)?);
+    let (job, result) = (study.simulate(&mut crate::Quiet))
+        .context_with(|| format!("case {} ({})", case.number, sweep.describe(case)))?;
+    Ok(SweepRow {
+        case: case.number,
+        inputs: sweep
+            .parameters
+            .iter()
+            .zip(&case.values)
+            .map(|(p, v)| p.cell(v))
+            .collect(),
+        figures: JobFigures::of(&job, &result),
+    })
+}
+
+/// The cases of shard `shard` = (i, n), 1-based: the cases i, i+n, i+2n, …
+pub fn shard_cases(sweep: &Sweep, shard: (usize, usize)) -> Vec<&Case> {
+    sweep
+        .cases
+        .iter()
+        .filter(|c| (c.number - 1) % shard.1 == shard.0 - 1)
+        .collect()
+}
+
+/// Runs `cases` in parallel, `done` called after each. Every case is validated before any
+/// runs: a bad one is refused at once (the lowest-numbered), nothing run.
+pub fn run_cases(
+    sweep: &Sweep,
+    cases: &[&Case],
+    done: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<SweepRow>> {
+    if let Some((_, e)) = cases
+        .par_iter()
+        .filter_map(|c| sweep.scenario(c).err().map(|e| (c.number, e)))
+        .min_by_key(|(number, _)| *number)
+    {
+        return Err(e.into());
+    }
+    let finished = AtomicUsize::new(0);
+    cases
+        .par_iter()
+        .map(|c| {
+            let row = run_case(sweep, c);
+            done(finished.fetch_add(1, Ordering::Relaxed) + 1);
+            row
+        })
+        .collect()
+}
+
+/// A result column: name, unit, and its value in a row.
+pub type Getter = fn(&JobFigures) -> Option<f64>;
+
+/// The result columns of a sweep: name, unit and the value in a row.
+pub fn results() -> Vec<(&'static str, &'static str, Getter)> {
+    vec![
+        ("duration_h", "h", |f| Some(f.duration / 3600.0)),
+        ("energy_kwh", "kWh", |f| Some(f.energy / 3.6e6)),
+        ("mean_power_kw", "kW", |f| Some(f.mean_power / 1e3)),
+        ("peak_power_kw", "kW", |f| Some(f.peak_power / 1e3)),
+        ("lowest_soc", "1", |f| f.lowest_state_of_charge),
+        ("final_soc", "1", |f| f.final_state_of_charge),
+        ("rotary_use", "1", |f| Some(f.limit_use.rotary)),
+        ("mast_use", "1", |f| Some(f.limit_use.mast)),
+        ("pump_use", "1", |f| Some(f.limit_use.pump)),
+    ]
+}
+
+/// The energy-per-phase columns' names, in [`PHASE_KINDS`]' order.
+pub const PHASE_COLUMNS: [&str; 6] = [
+    "installation_kwh",
+    "pilot_bore_kwh",
+    "tool_change_kwh",
+    "reaming_kwh",
+    "pullback_kwh",
+    "uninstall_kwh",
+];
+
+const _: () = assert!(PHASE_COLUMNS.len() == PHASE_KINDS.len());
+
+/// One result's distribution over the cases.
+#[derive(Debug, Clone, Serialize)]
+pub struct Distribution {
+    /// The result's column name.
+    pub result: &'static str,
+    /// Its unit.
+    pub unit: &'static str,
+    /// Cases with a value.
+    pub cases: usize,
+    /// Mean.
+    pub mean: f64,
+    /// 5 % quantile.
+    pub p5: f64,
+    /// Median.
+    pub p50: f64,
+    /// 95 % quantile.
+    pub p95: f64,
+    /// Smallest.
+    pub min: f64,
+    /// Largest.
+    pub max: f64,
+    /// Spearman's ρ of each numeric input with this result, strongest first.
+    pub moved_by: Vec<(String, f64)>,
+}
+
+/// The sweep's summary: what `edrill sweep --json` prints, beside the files written.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepSummary<'a> {
+    /// The sweep's name.
+    pub sweep: &'a str,
+    /// Its base scenario.
+    pub scenario: &'a str,
+    /// How the cases were drawn.
+    pub sampling: &'static str,
+    /// The seed.
+    pub seed: u64,
+    /// This shard, `i/n`.
+    pub shard: String,
+    /// Cases with a value.
+    pub cases: usize,
+    /// Cases whose job finished.
+    pub finished: usize,
+    /// Interrupted cases, by reason.
+    pub interrupted: BTreeCount,
+    /// Each result's distribution.
+    pub results: Vec<Distribution>,
+}
+
+/// How many cases stopped for each reason.
+pub type BTreeCount = std::collections::BTreeMap<&'static str, usize>;
+
+/// The distribution of each result over `rows` and the inputs that move it most.
+pub fn summary<'a>(sweep: &'a Sweep, rows: &[SweepRow], shard: (usize, usize)) -> SweepSummary<'a> {
+    let mut interrupted = BTreeCount::new();
+    for r in rows {
+        if let Some(why) = r.figures.reason {
+            *interrupted.entry(why).or_default() += 1;
+        }
+    }
+    let inputs: Vec<(String, Vec<f64>)> = sweep
+        .parameters
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| {
+            rows.iter()
+                .map(|r| match r.inputs[k] {
+                    Cell::Number(x) => Some(x),
+                    Cell::Text(_) => None,
+                })
+                .collect::<Option<Vec<f64>>>()
+                .map(|x| (p.path.clone(), x))
+        })
+        .collect();
+    let results = results()
+        .into_iter()
+        .filter_map(|(name, unit, get)| {
+            let pairs: Vec<(usize, f64)> = rows
+                .iter()
+                .enumerate()
+                .filter_map(|(i, r)| get(&r.figures).map(|v| (i, v)))
+                .collect();
+            let mut sorted: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+            if sorted.is_empty() {
+                return None;
+            }
+            sorted.sort_by(f64::total_cmp);
+            let (lo, hi) = (sorted[0], sorted[sorted.len() - 1]);
+            // A result that does not move (but for rounding) is moved by nothing.
+            let moves = hi - lo > 1e-9 * lo.abs().max(hi.abs());
+            let y: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+            let mut moved_by: Vec<(String, f64)> = inputs
+                .iter()
+                .filter(|_| moves)
+                .filter_map(|(path, x)| {
+                    let x: Vec<f64> = pairs.iter().map(|p| x[p.0]).collect();
+                    explore::spearman(&x, &y).map(|rho| (path.clone(), rho))
+                })
+                .collect();
+            moved_by.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+            Some(Distribution {
+                result: name,
+                unit,
+                cases: sorted.len(),
+                mean: sorted.iter().sum::<f64>() / sorted.len() as f64,
+                p5: explore::quantile(&sorted, 0.05),
+                p50: explore::quantile(&sorted, 0.5),
+                p95: explore::quantile(&sorted, 0.95),
+                min: sorted[0],
+                max: sorted[sorted.len() - 1],
+                moved_by,
+            })
+        })
+        .collect();
+    SweepSummary {
+        sweep: &sweep.name,
+        scenario: &sweep.base_name,
+        sampling: sweep.sampling_name(),
+        seed: sweep.seed,
+        shard: format!("{}/{}", shard.0, shard.1),
+        cases: rows.len(),
+        finished: rows.iter().filter(|r| r.figures.finished).count(),
+        interrupted,
+        results,
+    }
+}
