@@ -3,23 +3,33 @@
 
 Usage: check_report.py EDRILL [CHROMIUM]
 
-Writes `edrill report` for the embedded reference job, then runs Chromium three times on it:
+Writes `edrill report` for the embedded reference job, then runs Chromium on it, each run with a
+fresh profile and a net log:
   1. --dump-dom: every figure is an <svg> with lines and text drawn, no <script>, and the phase
      table holds the numbers of `edrill run --json` rounded to the digits printed;
   2. --screenshot (1280 x 4000): the PNG (decoded here with zlib) varies far more than a
      screenshot of a blank page;
-  3. --log-net-log: the page asks for nothing but file: or data: URLs (a control page with one
-     remote image shows the check sees a page's request; the browser's own background
-     requests, which carry no page, are listed but not the page's).
+  3. the page asks for nothing but file: or data: URLs (a control page with one remote image
+     shows the check sees a page's request);
+  4. the browser as a whole, in every run but the control page's, tried no host other than
+     loopback: no URL request, host resolution, DNS query, socket pool group or TCP/UDP connect
+     names one in its net log (the control page's run must show its image's host, which shows
+     the check sees it).
+The flags switch off the browser's own services and map every host name but localhost to
+nowhere, and where `unshare --net` works (root, or a user namespace) Chromium runs in a network
+namespace with no device but loopback: nothing leaves the machine even if a service starts.
 Python 3 standard library only. Exits 1 with the reasons on failure.
 """
 
+import ipaddress
 import json
 import os
+import re
 import struct
 import subprocess
 import sys
 import tempfile
+import urllib.parse
 import zlib
 from html.parser import HTMLParser
 
@@ -27,22 +37,43 @@ CHROMIUM_FLAGS = [
     "--headless",
     "--no-sandbox",
     "--disable-gpu",
-    "--disable-quic",
     "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
+    "--no-default-browser-check",
     # A container's small /dev/shm crashes the renderer otherwise.
     "--disable-dev-shm-usage",
-    # Fewer of the browser's own requests (the network time query, extension updates).
+    # No host name but localhost resolves: a request that gets past the flags below fails in the
+    # browser, before any DNS query. (file: and data: URLs need no resolver.)
+    "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE localhost",
+    "--disable-quic",
+    # The browser's own services off: background requests, component and extension updates,
+    # sync, default apps, Domain Reliability uploads, crash reports, metrics uploads (recorded,
+    # never sent), hyperlink auditing pings.
+    "--disable-background-networking",
+    "--disable-component-update",
     "--disable-extensions",
-    "--disable-features=NetworkTimeServiceQuerying",
+    "--disable-sync",
+    "--disable-default-apps",
+    "--disable-domain-reliability",
+    "--disable-breakpad",
+    "--metrics-recording-only",
+    "--no-pings",
+    # The update client still reports the browser's activity at exit (update_client, a POST to
+    # update.googleapis.com) with all of the above; an update URL it cannot use stops it.
+    "--component-updater=url-source=data:",
+    # The network time query, optimization hints, the media router (Cast discovery), Translate's
+    # downloads and Autofill's server queries. (Chromium 156 no longer has the flag
+    # --disable-client-side-phishing-detection nor the feature
+    # CertificateTransparencyComponentUpdater; the component updater is off above.)
+    "--disable-features=OptimizationHints,MediaRouter,Translate,NetworkTimeServiceQuerying,"
+    "AutofillServerCommunication",
 ]
 PHASE_KEYS = ["duration_h", "energy_kwh", "mean_power_kw", "max_hourly_kwh", "peak_power_kw"]
 # A screenshot of the report must vary at least this many times more than a blank page's, and
 # at least MIN_VARIANCE (grey levels squared; a standard deviation of 10 levels) in any case.
 VARIANCE_RATIO = 10.0
 MIN_VARIANCE = 100.0
+# The control page's image: a name that can never resolve (RFC 6761).
+CONTROL_HOST = "edrill-check.invalid"
 VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source",
         "track", "wbr"}
 
@@ -89,14 +120,34 @@ class Tree(HTMLParser):
         self.at.text.append(data)
 
 
+def isolation():
+    """The command that runs Chromium in a network namespace of its own, with nothing in it but
+    a loopback device (down): `unshare --net` as root, else in a user namespace too. Nothing the
+    browser tries can leave the machine, and it sees itself offline (Chromium 156 lists the
+    Google accounts of a fresh profile at accounts.google.com once it sees a network, whatever
+    the flags). [] where neither works: then only the flags and the resolver rules hold."""
+    for prefix in (["unshare", "--net"], ["unshare", "--user", "--map-root-user", "--net"]):
+        try:
+            if subprocess.run([*prefix, "true"], capture_output=True).returncode == 0:
+                return prefix
+        except FileNotFoundError:
+            break
+    return []
+
+
+ISOLATION = isolation()
+
+
 def chromium(binary, tmp, name, args, timeout=120):
-    """Run Chromium with a fresh profile; return its stdout."""
+    """Run Chromium with a fresh profile and a net log; return its stdout and the log's path."""
     profile = tempfile.mkdtemp(prefix=f"profile-{name}-", dir=tmp)
-    cmd = [binary, *CHROMIUM_FLAGS, f"--user-data-dir={profile}", *args]
+    net = os.path.join(tmp, f"{name}.netlog.json")
+    cmd = [*ISOLATION, binary, *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
+           f"--log-net-log={net}", *args]
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     if done.returncode != 0:
         raise SystemExit(f"chromium ({name}) failed with {done.returncode}:\n{done.stderr}")
-    return done.stdout
+    return done.stdout, net
 
 
 def png_pixels(path):
@@ -207,15 +258,18 @@ def check_dom(dom, run, failures):
                 failures.append(f"{phase['name']} {key}: page {cell}, run --json {phase[key]}")
 
 
-def net_requests(path):
-    """(url, initiator, network isolation key) of every request the network stack started."""
+def load_net_log(path):
     with open(path) as f:
         text = f.read()
     try:
-        log = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError:
         # A log cut short at exit lacks its closing brackets.
-        log = json.loads(text.rstrip().rstrip(",") + "]}")
+        return json.loads(text.rstrip().rstrip(",") + "]}")
+
+
+def net_requests(log):
+    """(url, initiator, network isolation key) of every request the network stack started."""
     start = log["constants"]["logEventTypes"]["URL_REQUEST_START_JOB"]
     return [(e["params"]["url"], e["params"].get("initiator", ""),
              e["params"].get("network_isolation_key", ""))
@@ -224,11 +278,85 @@ def net_requests(path):
 
 def page_requests(requests):
     """The URLs other than file: and data: that a page asked for. The browser's own requests
-    (its updater and sign-in, which the flags do not all silence) have no initiator ("not an
-    origin") and no file:// page in their network isolation key; a page's requests have both."""
+    (its updater and sign-in, should a flag fail to silence them) have no initiator ("not an
+    origin") and no file:// page in their network isolation key; a page's requests have both.
+    tried_hosts() sees both kinds."""
     return sorted(url for url, initiator, key in requests
                   if not url.startswith(("file:", "data:"))
                   and (initiator != "not an origin" or "file://" in key))
+
+
+# Schemes whose URLs name no host on a network.
+LOCAL_SCHEMES = {"file", "data", "about", "blob", "filesystem", "javascript", "chrome",
+                 "chrome-extension", "chrome-untrusted", "chrome-search", "devtools"}
+URL_IN_TEXT = re.compile(r"[a-z][a-z0-9+.-]*://[^\s/?#]+", re.IGNORECASE)
+
+
+def url_host(url):
+    try:
+        parts = urllib.parse.urlsplit(url)
+        if parts.scheme.lower() in LOCAL_SCHEMES:
+            return None
+        return parts.hostname
+    except ValueError:
+        # Not a URL Python parses (a bad IPv6 literal): name it whole rather than miss it.
+        return url
+
+
+def host_of(value):
+    """The host in "host", "host:port", "[v6]:port", "scheme://host:port" or a socket pool's
+    group id ("pm/https://host:443 <null>")."""
+    found = URL_IN_TEXT.search(value)
+    if found:
+        return url_host(found.group(0))
+    value = value.strip()
+    if value.startswith("["):
+        return value[1:value.find("]")]
+    if value.count(":") == 1:
+        return value.split(":")[0]
+    return value
+
+
+def is_loopback(host):
+    host = host.lower().rstrip(".")
+    if host == "localhost" or host.endswith(".localhost"):
+        return True
+    try:
+        ip = ipaddress.ip_address(host)
+    except ValueError:
+        return False
+    return ip.is_loopback or (ip.version == 6 and ip.ipv4_mapped is not None
+                              and ip.ipv4_mapped.is_loopback)
+
+
+# The parameters that name where the network stack was to go: URL requests and HTTP stream jobs
+# (url, destination), host resolutions (host), DNS transactions (hostname), socket pools and
+# connect jobs (group_id), TCP and UDP connects (address, address_list); a socket's own address
+# (source_address) is not one. A host the resolver rules mapped to nowhere shows as "~notfound".
+DESTINATION_KEYS = ("url", "destination", "host", "hostname", "group_id", "address",
+                    "address_list", "remote_address", "server_address")
+
+
+def tried_hosts(log):
+    """{host: the first event type that named it} for every host other than loopback that the
+    browser's network stack, any process and any request, was asked to reach."""
+    names = {v: k for k, v in log["constants"]["logEventTypes"].items()}
+    hosts = {}
+    for event in log["events"]:
+        params = event.get("params") or {}
+        name = names.get(event["type"], str(event["type"]))
+        for key in DESTINATION_KEYS:
+            # A socket's own end (UDP_LOCAL_ADDRESS, a bind) is this machine, not a destination.
+            if key not in params or (key == "address" and ("LOCAL" in name or "BIND" in name)):
+                continue
+            values = params[key] if isinstance(params[key], list) else [params[key]]
+            for value in values:
+                if not isinstance(value, str) or not value:
+                    continue
+                host = url_host(value) if key == "url" else host_of(value)
+                if host and not is_loopback(host):
+                    hosts.setdefault(host.lower(), name)
+    return hosts
 
 
 def main():
@@ -244,8 +372,10 @@ def main():
         run = json.loads(subprocess.run([edrill, "run", "--quiet", "--json"], check=True,
                                         capture_output=True, text=True).stdout)
         url = "file://" + page
+        logs = {}
 
-        check_dom(chromium(browser, tmp, "dom", ["--dump-dom", url]), run, failures)
+        dom, logs["dom"] = chromium(browser, tmp, "dom", ["--dump-dom", url])
+        check_dom(dom, run, failures)
 
         shots = {}
         blank = os.path.join(tmp, "blank.html")
@@ -253,8 +383,8 @@ def main():
             f.write("<!DOCTYPE html><title>blank</title>")
         for name, target in (("report", url), ("blank", "file://" + blank)):
             shot = os.path.join(tmp, f"{name}.png")
-            chromium(browser, tmp, name, [f"--screenshot={shot}", "--window-size=1280,4000",
-                                          "--hide-scrollbars", target])
+            _, logs[name] = chromium(browser, tmp, name, [
+                f"--screenshot={shot}", "--window-size=1280,4000", "--hide-scrollbars", target])
             shots[name] = png_pixels(shot)
         w, h, var = shots["report"]
         blank_var = shots["blank"][2]
@@ -263,32 +393,47 @@ def main():
         if var < max(MIN_VARIANCE, VARIANCE_RATIO * blank_var):
             failures.append(f"screenshot variance {var:.1f} against a blank page's {blank_var:.1f}")
 
-        # The page, then a control page with one remote image: the check must see that one.
+        # The page, then a control page with one remote image: the checks must see that one.
         control = os.path.join(tmp, "control.html")
         with open(control, "w") as f:
             f.write('<!DOCTYPE html><title>control</title>'
-                    '<img src="http://edrill-check.invalid/x.png" alt="">')
-        logged = {}
+                    f'<img src="http://{CONTROL_HOST}/x.png" alt="">')
         for name, target in (("net", url), ("control", "file://" + control)):
-            net = os.path.join(tmp, f"{name}.json")
-            chromium(browser, tmp, name, [f"--log-net-log={net}", "--dump-dom", target])
-            logged[name] = net_requests(net)
-        fetched = page_requests(logged["net"])
+            _, logs[name] = chromium(browser, tmp, name, ["--dump-dom", target])
+        logs = {name: load_net_log(path) for name, path in logs.items()}
+        fetched = page_requests(net_requests(logs["net"]))
         if fetched:
             failures.append(f"the report asked for {fetched}")
-        if page_requests(logged["control"]) != ["http://edrill-check.invalid/x.png"]:
+        control_requests = net_requests(logs["control"])
+        if page_requests(control_requests) != [f"http://{CONTROL_HOST}/x.png"]:
             failures.append(f"the net log check missed the control page's image: "
-                            f"{logged['control']}")
-        background = sorted({u.split("?")[0] for u, _, _ in logged["net"]
-                             if not u.startswith(("file:", "data:"))})
+                            f"{control_requests}")
 
+        # The whole browser, in every run but the control's: no host but loopback. The control
+        # page's image must be seen; what its lookup brings along (the resolver's own IPv6
+        # reachability probe, a UDP socket "connected" to a public address) is only listed.
+        control_hosts = tried_hosts(logs.pop("control"))
+        if CONTROL_HOST not in control_hosts:
+            failures.append(f"the browser's net log check missed the control page's host "
+                            f"{CONTROL_HOST}: {control_hosts}")
+        for name, log in logs.items():
+            for host, event in sorted(tried_hosts(log).items()):
+                if host == "~notfound":
+                    host = "a host that --host-resolver-rules mapped to ~NOTFOUND"
+                failures.append(f"Chromium ({name} run) tried to reach {host} ({event} in its "
+                                f"net log)")
+        runs = len(logs)
+
+    where = (f"in a network namespace of its own ({' '.join(ISOLATION)})" if ISOLATION else
+             "in this machine's network (no `unshare --net`: the flags alone)")
     if failures:
-        print("check_report: FAILED", *failures, sep="\n  ")
+        print(f"check_report: FAILED (Chromium ran {where})", *failures, sep="\n  ")
         sys.exit(1)
     print(f"check_report: Chromium rendered the report: {len(run['phases'])} phases as "
           f"`run --json`, screenshot variance {var:.0f} (blank page {blank_var:.1f}), no "
-          f"request from the page (the control page's was caught; the browser's own: "
-          f"{', '.join(background) or 'none'})")
+          f"request from the page, no host but loopback tried by the browser in {runs} runs "
+          f"{where} (in the control page's run: "
+          f"{', '.join(f'{h} ({e})' for h, e in control_hosts.items())})")
 
 
 if __name__ == "__main__":
