@@ -319,10 +319,17 @@ pub struct Assessment {
     pub pivots: bool,
 }
 
-/// Gradeability, top speed and the torque needed for 30 % on a soil.
+/// Gradeability, top speed and the torque needed for 30 % on a soil; refused
+/// ([`SimulationError::CannotMove`]) when the motors cannot move the rig on the flat.
 pub fn assess(vehicle: &Vehicle, soil: &TerrainSoil) -> Result<Assessment, SimulationError> {
     let gradeability = gradeability(vehicle, soil)?;
     let top_speed = top_speed(vehicle, soil)?;
+    if top_speed <= 0.0 {
+        return Err(SimulationError::CannotMove {
+            mass_t: vehicle.mass / 1e3,
+            soil: soil.name.clone(),
+        });
+    }
     let slope = super::contact::grade_to_angle(MAX_SLOPE_SPEC_PERCENT);
     let g = vehicle.gearbox;
     let load = 2.0 * vehicle.track_load(0.0);

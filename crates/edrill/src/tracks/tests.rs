@@ -482,3 +482,21 @@ fn downhill_faster_than_the_motors_can_brake_is_stopped_as_overspeed() {
     assert!(!held.overspeed && !held.rolled_back);
     assert!(held.energy_regenerated > held.energy_drawn);
 }
+
+#[test]
+fn a_rig_the_motors_cannot_move_is_refused_in_words() {
+    // 10⁹ t on sand: the motion resistance exceeds the motors' torque at any speed. The
+    // assessment said "top speed 0, gradeability 0" and a climb ended at −3.5e-8 km/h; now it
+    // refuses, naming the mass. 7.5 t (Table II) still moves.
+    let soil = sand();
+    let reference = Vehicle::reference();
+    let heavy = Vehicle {
+        mass: 1e12,
+        longitudinal_inertia: 1e12 * reference.longitudinal_inertia / reference.mass,
+        ..reference.clone()
+    };
+    let e = assess(&heavy, &soil).unwrap_err();
+    assert!(matches!(e, SimulationError::CannotMove { .. }), "{e}");
+    assert!(e.to_string().contains("1000000000 t"), "{e}");
+    assert!(assess(&reference, &soil).is_ok());
+}

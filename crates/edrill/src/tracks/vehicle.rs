@@ -295,6 +295,16 @@ pub enum SimulationError {
     /// No manoeuvre preset of that name (the name asked for).
     #[error("unknown manoeuvre `{0}`; known: accelerate, climb, pivot, turn")]
     UnknownManoeuvre(String),
+    /// The motors cannot move the rig on the flat: its resistance exceeds what they give.
+    #[error(
+        "the tracks cannot move the rig: at {mass_t} t on {soil} the motion resistance exceeds what the motors give at any speed (top speed 0 on the flat)"
+    )]
+    CannotMove {
+        /// The rig's mass, t.
+        mass_t: f64,
+        /// The soil's name.
+        soil: String,
+    },
     /// The ODE solver failed or the state became non-finite.
     #[error("the ODE solver failed at t = {time} s: {message}")]
     Solver {
