@@ -18,7 +18,10 @@ fn the_tutorial_runs_as_written() {
             _ => {}
         }
     }
-    assert!(commands.len() >= 5, "the tutorial has its commands: {commands:?}");
+    assert!(
+        commands.len() >= 5,
+        "the tutorial has its commands: {commands:?}"
+    );
     let dir = std::env::temp_dir().join(format!("edrill-tutorial-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -43,5 +46,8 @@ fn the_tutorial_runs_as_written() {
             std::fs::write(dir.join(file), &out.stdout).unwrap();
         }
     }
-    assert!(dir.join("crossing.html").exists(), "the tutorial ends with its report");
+    assert!(
+        dir.join("crossing.html").exists(),
+        "the tutorial ends with its report"
+    );
 }
