@@ -35,13 +35,13 @@
 //! The defaults of `cells` and `thermal` are [`edrill::battery::ecm::Cell::typical`] and
 //! [`edrill::battery::ecm::Thermal::typical`] (PyBaMM's ECM example scaled to the capacity);
 //! `depth_of_discharge` and `state_of_health` apply to the cells too, and the pack energy of the
-//! tables becomes the cells' nominal energy. Electrical quantities take `Ah`/`mAh`, `V`/`mV`,
+//! tables becomes the cells' nominal energy. Electrical quantities are read by `edrill::units`: `Ah`/`mAh`, `V`/`mV`,
 //! `Ohm`/`mOhm` (`Ω`, `mΩ`), `F`/`kF`, `J/K`, `W/K`, and temperatures `K`, `degC` or `°C`.
 
 use crate::error::{ScenarioError, Source};
 use crate::raw::*;
 use crate::text::{Q, Sign};
-use edrill::battery::ecm::{AH, Cell, Chemistry, EcmPack, LimitPolicy, RcPair, ZERO_CELSIUS};
+use edrill::battery::ecm::{Cell, Chemistry, EcmPack, LimitPolicy, RcPair, ZERO_CELSIUS};
 use edrill::battery::{Charger, FLOATING_CHARGES, KWH, MODULAR_PACK_ENERGIES, Pack};
 use edrill::units::Dimension as D;
 use toml::Spanned;
@@ -237,65 +237,6 @@ pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawBattery>>) -> R<Batt
     })
 }
 
-/// Units of the electrical and thermal quantities the unit parser of `edrill::units` does not
-/// know (it has no current or temperature dimension): (symbol, scale to SI).
-const CHARGE: &[(&str, f64)] = &[("Ah", AH), ("mAh", AH * 1e-3), ("C", 1.0)];
-const VOLTAGE: &[(&str, f64)] = &[("V", 1.0), ("mV", 1e-3)];
-const RESISTANCE: &[(&str, f64)] = &[
-    ("Ohm", 1.0),
-    ("ohm", 1.0),
-    ("Ω", 1.0),
-    ("mOhm", 1e-3),
-    ("mohm", 1e-3),
-    ("mΩ", 1e-3),
-];
-const CAPACITANCE: &[(&str, f64)] = &[("F", 1.0), ("kF", 1e3), ("mF", 1e-3)];
-const HEAT_CAPACITY: &[(&str, f64)] = &[("J/K", 1.0), ("kJ/K", 1e3)];
-const CONDUCTANCE: &[(&str, f64)] = &[("W/K", 1.0)];
-
-/// A positive quantity in one of `units`, SI.
-fn electrical(src: &Source, q: &Q, field: &str, units: &[(&str, f64)], example: &str) -> R<f64> {
-    electrical_signed(src, q, field, units, example, Sign::Positive)
-}
-
-/// A quantity in one of `units`, SI, positive or (with `Sign::NonNegative`) zero or positive.
-fn electrical_signed(
-    src: &Source,
-    q: &Q,
-    field: &str,
-    units: &[(&str, f64)],
-    example: &str,
-    sign: Sign,
-) -> R<f64> {
-    let text = q.get_ref().0.trim();
-    let names: Vec<&str> = units.iter().map(|u| u.0).collect();
-    let parsed = (1..=text.len())
-        .filter(|&i| text.is_char_boundary(i))
-        .find_map(|i| {
-            let number: f64 = text[..i].trim().parse().ok()?;
-            let unit = text[i..].trim();
-            let scale = units.iter().find(|u| u.0 == unit)?.1;
-            Some(number * scale)
-        });
-    match parsed {
-        Some(v) if v.is_finite() && (v > 0.0 || (v == 0.0 && sign == Sign::NonNegative)) => Ok(v),
-        Some(_) if sign == Sign::NonNegative => Err(src.error(
-            q.span(),
-            field,
-            format!("{text:?} must be zero or positive"),
-        )),
-        Some(_) => Err(src.error(q.span(), field, format!("{text:?} must be positive"))),
-        None => Err(src.error(
-            q.span(),
-            field,
-            format!(
-                "{text:?} is not a quantity in {}, e.g. \"{example}\"",
-                names.join(", ")
-            ),
-        )),
-    }
-}
-
 /// A temperature in K, °C or degC, as an absolute temperature (K > 0).
 fn temperature(src: &Source, q: &Option<Q>, field: &str, default: f64) -> R<f64> {
     let Some(q) = q else { return Ok(default) };
@@ -340,16 +281,22 @@ fn cells(src: &Source, b: &RawBattery, raw: &Spanned<RawCells>, pack: &Pack) -> 
             format!("{:?} is not one of \"LFP\", \"NMC\"", c.chemistry.get_ref()),
         )
     })?;
-    let capacity = electrical(src, &c.capacity, "battery.cells.capacity", CHARGE, "100 Ah")?;
+    let capacity = src.quantity(
+        &c.capacity,
+        "battery.cells.capacity",
+        D::CHARGE,
+        "100 Ah",
+        Sign::Positive,
+    )?;
     let mut cell = Cell::typical(chemistry, capacity)
         .map_err(|e| src.error(raw.span(), "battery.cells", e.to_string()))?;
     if let Some(q) = &c.series_resistance {
-        cell.series_resistance = electrical(
-            src,
+        cell.series_resistance = src.quantity(
             q,
             "battery.cells.series_resistance",
-            RESISTANCE,
+            D::RESISTANCE,
             "0.4 mOhm",
+            Sign::Positive,
         )?;
     }
     if let Some(rc) = &c.rc {
@@ -364,29 +311,41 @@ fn cells(src: &Source, b: &RawBattery, raw: &Spanned<RawCells>, pack: &Pack) -> 
                 let p = pair.get_ref();
                 let field = |k: &str| format!("battery.cells.rc[{i}].{k}");
                 Ok(RcPair {
-                    resistance: electrical(
-                        src,
+                    resistance: src.quantity(
                         &p.resistance,
                         &field("resistance"),
-                        RESISTANCE,
+                        D::RESISTANCE,
                         "0.6 mOhm",
+                        Sign::Positive,
                     )?,
-                    capacitance: electrical(
-                        src,
+                    capacitance: src.quantity(
                         &p.capacitance,
                         &field("capacitance"),
-                        CAPACITANCE,
+                        D::CAPACITANCE,
                         "50 kF",
+                        Sign::Positive,
                     )?,
                 })
             })
             .collect::<R<Vec<_>>>()?;
     }
     if let Some(q) = &c.min_voltage {
-        cell.min_voltage = electrical(src, q, "battery.cells.min_voltage", VOLTAGE, "2.5 V")?;
+        cell.min_voltage = src.quantity(
+            q,
+            "battery.cells.min_voltage",
+            D::VOLTAGE,
+            "2.5 V",
+            Sign::Positive,
+        )?;
     }
     if let Some(q) = &c.max_voltage {
-        cell.max_voltage = electrical(src, q, "battery.cells.max_voltage", VOLTAGE, "3.65 V")?;
+        cell.max_voltage = src.quantity(
+            q,
+            "battery.cells.max_voltage",
+            D::VOLTAGE,
+            "3.65 V",
+            Sign::Positive,
+        )?;
         if cell.max_voltage <= cell.min_voltage {
             return Err(src.error(
                 q.span(),
@@ -418,20 +377,19 @@ fn cells(src: &Source, b: &RawBattery, raw: &Spanned<RawCells>, pack: &Pack) -> 
         let t = t.get_ref();
         let th = &mut ecm.thermal;
         if let Some(q) = &t.heat_capacity {
-            th.heat_capacity = electrical(
-                src,
+            th.heat_capacity = src.quantity(
                 q,
                 "battery.thermal.heat_capacity",
-                HEAT_CAPACITY,
+                D::HEAT_CAPACITY,
                 "1000 J/K",
+                Sign::Positive,
             )?;
         }
         if let Some(q) = &t.cooling {
-            th.cooling = electrical_signed(
-                src,
+            th.cooling = src.quantity(
                 q,
                 "battery.thermal.cooling",
-                CONDUCTANCE,
+                D::THERMAL_CONDUCTANCE,
                 "10 W/K",
                 Sign::NonNegative,
             )?;
@@ -608,7 +566,7 @@ mod tests {
             (
                 "cells = { chemistry = \"LFP\", capacity = \"100 kWh\", series = 1, parallel = 1 }",
                 "battery.cells.capacity",
-                "is not a quantity in Ah",
+                "expected a charge",
             ),
             (
                 "cells = { chemistry = \"LFP\", capacity = \"-5 Ah\", series = 1, parallel = 1 }",
@@ -635,7 +593,7 @@ mod tests {
                 "cells = { chemistry = \"LFP\", capacity = \"5 Ah\", series = 1, parallel = 1, \
                  series_resistance = \"3 V\" }",
                 "battery.cells.series_resistance",
-                "is not a quantity in Ohm",
+                "is a voltage, expected a resistance",
             ),
             (
                 "cells = { chemistry = \"LFP\", capacity = \"5 Ah\", series = 1, parallel = 1, \

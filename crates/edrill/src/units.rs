@@ -6,12 +6,16 @@
 //! and plane angle. Angle is kept as its own dimension so that `"12 m"` is refused where an angle
 //! is expected; `rpm` is rev/min, i.e. angle per time.
 //!
-//! Left out: temperature, affine units, prefixes on arbitrary symbols (each prefixed symbol is
+//! Electric current and temperature are dimensions too, for the cells of a battery pack (`Ah`,
+//! `V`, `mΩ`, `F`, `J/K`, `W/K`); a temperature is a difference (`K`): an absolute temperature in
+//! °C is affine and read where it is needed.
+//!
+//! Left out: affine units, prefixes on arbitrary symbols (each prefixed symbol is
 //! listed), and the field-unit `ppg` ambiguity of mud weight (`ppg` is US gallons).
 
 use std::fmt;
 
-/// Exponents of length, mass, time and plane angle.
+/// Exponents of length, mass, time, plane angle, electric current and temperature.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dimension {
     /// Exponent of length (m).
@@ -22,16 +26,35 @@ pub struct Dimension {
     pub time: i8,
     /// Exponent of plane angle (rad).
     pub angle: i8,
+    /// Exponent of electric current (A).
+    pub current: i8,
+    /// Exponent of temperature (K; differences only: an absolute °C is affine).
+    pub temperature: i8,
 }
 
 impl Dimension {
     /// The dimension with these exponents of length, mass, time and angle.
     pub const fn new(length: i8, mass: i8, time: i8, angle: i8) -> Self {
+        Self::electrical(length, mass, time, angle, 0, 0)
+    }
+
+    /// The dimension with these exponents of length, mass, time, angle, current and
+    /// temperature.
+    pub const fn electrical(
+        length: i8,
+        mass: i8,
+        time: i8,
+        angle: i8,
+        current: i8,
+        temperature: i8,
+    ) -> Self {
         Self {
             length,
             mass,
             time,
             angle,
+            current,
+            temperature,
         }
     }
     /// Dimensionless (ratios, fractions, `%`).
@@ -76,19 +99,35 @@ impl Dimension {
     pub const ROTARY_DAMPING: Self = Self::new(2, 1, -1, -1);
     /// Torsional stiffness, N·m/rad.
     pub const ROTARY_STIFFNESS: Self = Self::new(2, 1, -2, -1);
+    /// Electric current, A.
+    pub const CURRENT: Self = Self::electrical(0, 0, 0, 0, 1, 0);
+    /// Electric charge, C = A·s (`Ah` is one).
+    pub const CHARGE: Self = Self::electrical(0, 0, 1, 0, 1, 0);
+    /// Voltage, V = W/A.
+    pub const VOLTAGE: Self = Self::electrical(2, 1, -3, 0, -1, 0);
+    /// Electric resistance, Ω = V/A.
+    pub const RESISTANCE: Self = Self::electrical(2, 1, -3, 0, -2, 0);
+    /// Capacitance, F = C/V.
+    pub const CAPACITANCE: Self = Self::electrical(-2, -1, 4, 0, 2, 0);
+    /// Heat capacity, J/K.
+    pub const HEAT_CAPACITY: Self = Self::electrical(2, 1, -2, 0, 0, -1);
+    /// Thermal conductance, W/K.
+    pub const THERMAL_CONDUCTANCE: Self = Self::electrical(2, 1, -3, 0, 0, -1);
 
     fn mul(self, other: Self, power: i8) -> Self {
-        Self::new(
+        Self::electrical(
             self.length + other.length * power,
             self.mass + other.mass * power,
             self.time + other.time * power,
             self.angle + other.angle * power,
+            self.current + other.current * power,
+            self.temperature + other.temperature * power,
         )
     }
 
     /// A name an engineer recognises, for error messages.
     pub fn describe(self) -> String {
-        let known: [(Self, &str); 19] = [
+        let known: [(Self, &str); 26] = [
             (Self::NONE, "a plain number"),
             (Self::LENGTH, "a length"),
             (Self::MASS, "a mass"),
@@ -108,6 +147,13 @@ impl Dimension {
             (Self::INERTIA, "a rotational inertia"),
             (Self::ROTARY_DAMPING, "a rotary damping"),
             (Self::ROTARY_STIFFNESS, "a torsional stiffness"),
+            (Self::CURRENT, "a current"),
+            (Self::CHARGE, "a charge"),
+            (Self::VOLTAGE, "a voltage"),
+            (Self::RESISTANCE, "a resistance"),
+            (Self::CAPACITANCE, "a capacitance"),
+            (Self::HEAT_CAPACITY, "a heat capacity"),
+            (Self::THERMAL_CONDUCTANCE, "a thermal conductance"),
         ];
         known
             .iter()
@@ -125,6 +171,8 @@ impl fmt::Display for Dimension {
             ("kg", self.mass),
             ("s", self.time),
             ("rad", self.angle),
+            ("A", self.current),
+            ("K", self.temperature),
         ] {
             match e {
                 0 => {}
@@ -220,6 +268,27 @@ const UNITS: &[(&str, f64, Dimension)] = &[
     // density shorthands
     ("ppg", 0.453_592_37 / US_GAL, Dimension::DENSITY),
     ("sg", 1000.0, Dimension::DENSITY),
+    // electrical (the cells of an equivalent-circuit pack)
+    ("A", 1.0, Dimension::CURRENT),
+    ("mA", 1e-3, Dimension::CURRENT),
+    ("kA", 1e3, Dimension::CURRENT),
+    ("C", 1.0, Dimension::CHARGE),
+    ("Ah", 3600.0, Dimension::CHARGE),
+    ("mAh", 3.6, Dimension::CHARGE),
+    ("V", 1.0, Dimension::VOLTAGE),
+    ("mV", 1e-3, Dimension::VOLTAGE),
+    ("kV", 1e3, Dimension::VOLTAGE),
+    ("Ohm", 1.0, Dimension::RESISTANCE),
+    ("ohm", 1.0, Dimension::RESISTANCE),
+    ("Ω", 1.0, Dimension::RESISTANCE),
+    ("mOhm", 1e-3, Dimension::RESISTANCE),
+    ("mohm", 1e-3, Dimension::RESISTANCE),
+    ("mΩ", 1e-3, Dimension::RESISTANCE),
+    ("F", 1.0, Dimension::CAPACITANCE),
+    ("mF", 1e-3, Dimension::CAPACITANCE),
+    ("kF", 1e3, Dimension::CAPACITANCE),
+    // temperature difference (J/K, W/K; an absolute temperature in °C is affine: not here)
+    ("K", 1.0, Dimension::electrical(0, 0, 0, 0, 0, 1)),
     // dimensionless
     ("%", 0.01, Dimension::NONE),
 ];
@@ -414,6 +483,40 @@ mod tests {
         for (text, expected) in cases {
             assert_relative_eq!(si(text), expected, max_relative = 1e-12);
         }
+    }
+
+    #[test]
+    fn electrical_units_convert_to_si_with_their_dimensions() {
+        // 1 Ah = 3600 C; 1 mΩ = 1e-3 V/A; 1 kF; 1 kJ/K; a W/K is a (J/K)/s. Relative 1e-12.
+        let cases = [
+            ("100 Ah", 3.6e5, Dimension::CHARGE),
+            ("50000 mAh", 1.8e5, Dimension::CHARGE),
+            ("3.2 V", 3.2, Dimension::VOLTAGE),
+            ("0.5 mΩ", 5e-4, Dimension::RESISTANCE),
+            ("2 mOhm", 2e-3, Dimension::RESISTANCE),
+            ("1000000 F", 1e6, Dimension::CAPACITANCE),
+            ("1 kF", 1e3, Dimension::CAPACITANCE),
+            ("2 kJ/K", 2e3, Dimension::HEAT_CAPACITY),
+            ("10 W/K", 10.0, Dimension::THERMAL_CONDUCTANCE),
+            ("200 A", 200.0, Dimension::CURRENT),
+        ];
+        for (text, value, dimension) in cases {
+            let q = parse_quantity(text).unwrap();
+            assert_relative_eq!(q.value, value, max_relative = 1e-12);
+            assert_eq!(q.dimension, dimension, "{text}");
+        }
+        // The derived forms agree: V·A is a power, V/A a resistance, A·s a charge.
+        assert_eq!(parse_quantity("1 V A").unwrap().dimension, Dimension::POWER);
+        assert_eq!(
+            parse_quantity("1 V/A").unwrap().dimension,
+            Dimension::RESISTANCE
+        );
+        assert_eq!(
+            parse_quantity("1 A s").unwrap().dimension,
+            Dimension::CHARGE
+        );
+        let e = parse_as("100 Ah", Dimension::VOLTAGE, "3.2 V").unwrap_err();
+        assert!(e.to_string().contains("a charge"), "{e}");
     }
 
     #[test]
