@@ -134,19 +134,6 @@ impl Ctx {
     }
 }
 
-/// API 5L grades: SMYS, MPa.
-const API_5L: [(&str, f64); 9] = [
-    ("B", 241.0),
-    ("X42", 290.0),
-    ("X46", 317.0),
-    ("X52", 359.0),
-    ("X56", 386.0),
-    ("X60", 414.0),
-    ("X65", 448.0),
-    ("X70", 483.0),
-    ("X80", 552.0),
-];
-
 fn product_pipe(src: &Source, raw: &Spanned<RawProductPipe>) -> R<(PipeSpec, f64, PipeFill)> {
     let p = raw.get_ref();
     let f = |k: &str| format!("crossing.pipe.{k}");
@@ -265,18 +252,17 @@ fn product_pipe(src: &Source, raw: &Spanned<RawProductPipe>) -> R<(PipeSpec, f64
             let smys = match (&p.grade, &p.smys) {
                 (Some(g), None) => {
                     let name = g.get_ref().as_str();
-                    API_5L
-                        .iter()
-                        .find(|(n, _)| *n == name)
-                        .map(|(_, mpa)| mpa * 1e6)
-                        .ok_or_else(|| {
-                            let names: Vec<_> = API_5L.iter().map(|(n, _)| *n).collect();
-                            src.error(
-                                g.span(),
-                                &f("grade"),
-                                format!("{name:?} is not one of: {}", names.join(", ")),
-                            )
-                        })?
+                    edrill::pipe::api_5l_smys(name).ok_or_else(|| {
+                        let names: Vec<_> = edrill::pipe::API_5L_GRADES
+                            .iter()
+                            .map(|(n, _)| *n)
+                            .collect();
+                        src.error(
+                            g.span(),
+                            &f("grade"),
+                            format!("{name:?} is not one of: {}", names.join(", ")),
+                        )
+                    })?
                 }
                 (None, Some(q)) => {
                     src.quantity(q, &f("smys"), D::PRESSURE, "359 MPa", Sign::Positive)?
@@ -318,18 +304,13 @@ fn product_pipe(src: &Source, raw: &Spanned<RawProductPipe>) -> R<(PipeSpec, f64
             ));
         }
     };
-    let density = if matches!(spec, PipeSpec::Pe(_)) {
-        955.0
-    } else {
-        7850.0
-    };
     let weight = src.quantity_or(
         &p.weight_per_length,
         &f("weight_per_length"),
         D::FORCE_PER_LENGTH,
         "66 N/m",
         Sign::Positive,
-        density * edrill::units::GRAVITY * spec.wall_area(),
+        spec.weight_per_length(),
     )?;
     let fill = crate::job::pipe_fill(src, p.fill.as_ref(), &f("fill"))?;
     Ok((spec, weight, fill))
@@ -798,12 +779,14 @@ fn sizing_warnings(
     if let Some(p) = &spec.pullback {
         let d = p.check.pipe.outer_diameter();
         let hole = p.check.pullback.hole_diameter;
-        if hole < 1.5 * d {
+        let advised = p.check.pipe.advised_hole_diameter();
+        if hole < advised {
             out.push(format!(
-                "the reamed hole of {:.0} mm is under 1.5 × the pipe's {:.0} mm ({:.0} mm), F1962's guidance",
+                "the reamed hole of {:.0} mm is under {} × the pipe's {:.0} mm ({:.0} mm), F1962's guidance",
                 hole * 1e3,
+                edrill::pipe::REAM_TO_PIPE_RATIO,
                 d * 1e3,
-                1.5 * d * 1e3
+                advised * 1e3
             ));
         }
     }
@@ -825,13 +808,13 @@ fn sizing_warnings(
     for p in job.iter().flat_map(|j| &j.phases) {
         if let Phase::Drilling(pass) = p
             && pass.kind == edrill::mission::state::PhaseKind::PilotBore
-            && pass.tool.diameter() < 1.05 * rods_d
+            && pass.tool.diameter() < rods.smallest_pilot_diameter()
         {
             out.push(format!(
                 "the pilot hole of {:.0} mm leaves the {:.0} mm rods less than 5 % clearance (at least {:.0} mm)",
                 pass.tool.diameter() * 1e3,
                 rods_d * 1e3,
-                1.05 * rods_d * 1e3
+                rods.smallest_pilot_diameter() * 1e3
             ));
         }
     }

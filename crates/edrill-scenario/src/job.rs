@@ -366,7 +366,8 @@ fn pipe_pull(
     ctx: &JobContext,
 ) -> R<edrill::pullback::Pullback> {
     use edrill::pullback::{
-        HYDROKINETIC_PRESSURE, ProductPipe, Pullback, PullbackGeometry, PullbackInput,
+        BOREHOLE_FRICTION, GROUND_FRICTION_SOIL, HYDROKINETIC_PRESSURE, ProductPipe, Pullback,
+        PullbackGeometry, PullbackInput,
     };
     let p = raw.get_ref();
     let f = |k: &str| format!("{field}.{k}");
@@ -421,13 +422,13 @@ fn pipe_pull(
             .as_ref()
             .map(|n| src.number(n, &f("ground_friction"), Sign::NonNegative, Some(2.0)))
             .transpose()?
-            .unwrap_or(0.5),
+            .unwrap_or(GROUND_FRICTION_SOIL),
         borehole_friction: p
             .borehole_friction
             .as_ref()
             .map(|n| src.number(n, &f("borehole_friction"), Sign::NonNegative, Some(2.0)))
             .transpose()?
-            .unwrap_or(0.3),
+            .unwrap_or(BOREHOLE_FRICTION),
         hydrokinetic_pressure: src.quantity_or(
             &p.hydrokinetic_pressure,
             &f("hydrokinetic_pressure"),

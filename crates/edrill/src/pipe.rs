@@ -305,6 +305,34 @@ pub fn tensile_reduction(r: f64) -> f64 {
     (5.57 - (r + 1.09).powi(2)).max(0.0).sqrt() - 1.09
 }
 
+/// Density of polyethylene pipe (PE3608, PE4710, PE100), kg/m³.
+pub const PE_DENSITY: f64 = 955.0;
+/// Density of steel line pipe, kg/m³.
+pub const STEEL_DENSITY: f64 = 7850.0;
+/// The reamed hole over the pipe's outer diameter that ASTM F1962 advises (1.5 ×).
+pub const REAM_TO_PIPE_RATIO: f64 = 1.5;
+
+/// API 5L grades and their specified minimum yield strength (SMYS), Pa.
+pub const API_5L_GRADES: [(&str, f64); 9] = [
+    ("B", 241e6),
+    ("X42", 290e6),
+    ("X46", 317e6),
+    ("X52", 359e6),
+    ("X56", 386e6),
+    ("X60", 414e6),
+    ("X65", 448e6),
+    ("X70", 483e6),
+    ("X80", 552e6),
+];
+
+/// The SMYS of an API 5L grade by name (`"X52"`), Pa.
+pub fn api_5l_smys(grade: &str) -> Option<f64> {
+    API_5L_GRADES
+        .iter()
+        .find(|(n, _)| *n == grade)
+        .map(|(_, smys)| *smys)
+}
+
 impl PipeSpec {
     /// Checks the pipe's own data.
     pub fn validate(&self) -> Result<(), PipeError> {
@@ -379,6 +407,25 @@ impl PipeSpec {
     pub fn wall_area(&self) -> f64 {
         let (d, di) = (self.outer_diameter(), self.inner_diameter());
         PI / 4.0 * (d * d - di * di)
+    }
+
+    /// The pipe material's density, kg/m³: [`PE_DENSITY`] or [`STEEL_DENSITY`].
+    pub fn material_density(&self) -> f64 {
+        match self {
+            PipeSpec::Pe(_) => PE_DENSITY,
+            PipeSpec::Steel(_) => STEEL_DENSITY,
+        }
+    }
+
+    /// The empty pipe's weight in air, N/m: its wall area times its material's density and g.
+    pub fn weight_per_length(&self) -> f64 {
+        self.material_density() * crate::units::GRAVITY * self.wall_area()
+    }
+
+    /// The smallest reamed hole F1962 advises for this pipe, m: [`REAM_TO_PIPE_RATIO`] × its
+    /// outer diameter.
+    pub fn advised_hole_diameter(&self) -> f64 {
+        REAM_TO_PIPE_RATIO * self.outer_diameter()
     }
 
     /// Stresses under `load`, against their allowables.

@@ -81,6 +81,9 @@ pub fn default_min_bend_radius(outer_diameter: f64) -> f64 {
     1200.0 * outer_diameter
 }
 
+/// The smallest pilot hole over the rods' diameter (5 % clearance).
+pub const PILOT_CLEARANCE_RATIO: f64 = 1.05;
+
 impl Rods {
     /// A tube of given diameters and material; weight from the steel area.
     pub fn from_tube(
@@ -137,6 +140,12 @@ impl Rods {
     /// Buoyed weight per length in a fluid of density `fluid_density`, N/m.
     pub fn buoyed_weight_per_length(&self, fluid_density: f64) -> f64 {
         self.weight_per_length * (1.0 - fluid_density / self.material.density)
+    }
+
+    /// The smallest pilot hole for these rods, m: [`PILOT_CLEARANCE_RATIO`] × the larger of the
+    /// tube's and the tool joints' diameters (a tighter annulus chokes the returns).
+    pub fn smallest_pilot_diameter(&self) -> f64 {
+        PILOT_CLEARANCE_RATIO * self.contact_diameter.max(self.outer_diameter)
     }
 
     /// Radius at which wall friction acts, m.
