@@ -12,7 +12,8 @@
 //!
 //! **In a scenario**, `[calibration] library = "FILE", name = "NAME", take = ["friction",
 //! "soil"]` takes the wall friction (`μ = μ·β/β` with the scenario's β) and the soil's SE (the
-//! mean of the kept layers' `specific_energy`, or of their `SE/η` times the `[tool]`'s constant
+//! mean of the kept layers' `specific_energy`, weighted by their kept `layer_samples`, or of
+//! their `SE/η` times the `[tool]`'s constant
 //! η, 0.35 by default) from a kept calibration, in place of `[friction] mu` and `[soil]
 //! specific_energy`; `take` may also name `"pump"` (the kept pump law, in the scenario's form:
 //! `base_pressure` and `pressure_per_metre`, or a Bingham mud's `plastic_viscosity` and
@@ -122,6 +123,10 @@ pub struct Record {
     /// The parameters, in the fit's order.
     pub parameters: Vec<StoredParameter>,
 }
+
+/// The name of the kept parameters that hold each layer's samples (`layer_samples[k]`), the
+/// weights of the one soil a scenario takes from the layers.
+pub const LAYER_SAMPLES: &str = "layer_samples";
 
 /// An open library file.
 pub struct Library {
@@ -486,15 +491,20 @@ impl Taken<'_> {
         soil: Option<edrill::soils::Soil>,
     ) -> Result<(edrill::string::DrillString, Option<edrill::soils::Soil>), crate::ScenarioError>
     {
+        // One soil: the layers' values weighted by their kept samples (one each where a record
+        // of before the weights were kept has none), as `calibrate --write-scenario` does.
         let mean = |prefix: &str| -> Option<f64> {
-            let v: Vec<f64> = self
-                .record
-                .parameters
-                .iter()
-                .filter(|p| p.name.starts_with(prefix))
-                .map(|p| p.value)
+            let samples = |layer: &str| {
+                self.value(&format!("{LAYER_SAMPLES}[{layer}]"))
+                    .map_or(1, |n| n as usize)
+            };
+            let layers: Vec<(f64, usize)> = (self.record.parameters.iter())
+                .filter_map(|p| {
+                    let layer = p.name.strip_prefix(prefix)?.strip_suffix(']')?;
+                    Some((p.value, samples(layer)))
+                })
                 .collect();
-            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+            edrill::calibrate::one_soil(&layers)
         };
         let mut string = string;
         let mut soil = soil;
@@ -741,6 +751,48 @@ mod tests {
         let e = crate::parse_str("mud.toml", &text, dir).unwrap_err();
         assert_eq!(e.field, "calibration.name", "{e}");
         assert!(e.message.contains("outside (0, 1]"), "{e}");
+    }
+
+    #[test]
+    fn kept_layers_give_the_one_soil_weighted_by_their_samples() {
+        // Two layers, 30 and 10 kWh/m³, over 300 and 100 samples: the one soil is
+        // (30·300 + 10·100)/400 = 25 kWh/m³, as `calibrate --write-scenario` writes it
+        // (edrill::calibrate::one_soil); without the kept samples (a record of before): 20.
+        let path = temp("layers");
+        let stored = |name: &str, value: f64| StoredParameter {
+            name: name.into(),
+            unit: String::new(),
+            value,
+            standard_error: 0.0,
+            low_95: value,
+            high_95: value,
+        };
+        let mut kept = record("layers");
+        kept.parameters = vec![
+            stored("specific_energy[0]", 30.0 * 3.6e6),
+            stored("specific_energy[1]", 10.0 * 3.6e6),
+            stored("layer_samples[0]", 300.0),
+            stored("layer_samples[1]", 100.0),
+        ];
+        let mut unweighted = kept.clone();
+        unweighted.name = "old".into();
+        unweighted.parameters.truncate(2);
+        let mut lib = Library::open(&path).unwrap();
+        lib.save(&kept).unwrap();
+        lib.save(&unweighted).unwrap();
+        let reference = include_str!("../../../scenarios/reference.toml");
+        let se = |name: &str| {
+            let text = format!(
+                "{reference}\n[calibration]\nlibrary = \"{}\"\nname = \"{name}\"\ntake = [\"soil\"]\n",
+                path.file_name().unwrap().to_str().unwrap()
+            );
+            let s = crate::parse_str("layers.toml", &text, path.parent()).unwrap();
+            s.soil.unwrap().specific_energy / 3.6e6
+        };
+        assert!((se("layers") - 25.0).abs() < 1e-12, "{}", se("layers"));
+        assert!((se("old") - 20.0).abs() < 1e-12, "{}", se("old"));
+        let direct = edrill::calibrate::one_soil(&[(30.0, 300), (10.0, 100)]).unwrap();
+        assert!((direct - 25.0).abs() < 1e-12);
     }
 
     #[test]

@@ -231,19 +231,12 @@ impl CalibrationStudy {
         let (c, d) = (&self.calibration, &self.drives);
         let s = study.scenario();
         let mut warnings = Vec::new();
-        // One soil in a scenario: the layers' values weighted by their cutting samples.
+        // One soil in a scenario: the layers' values weighted by their samples.
         let weighted = |pick: &dyn Fn(ParameterKind) -> Option<usize>| -> Option<f64> {
-            let (sum, n) =
-                c.parameters
-                    .iter()
-                    .fold((0.0, 0usize), |(sum, n), p| match pick(p.kind) {
-                        Some(layer) => {
-                            let w = c.layers.layers.get(layer).map_or(1, |l| l.samples.max(1));
-                            (sum + p.value * w as f64, n + w)
-                        }
-                        None => (sum, n),
-                    });
-            (n > 0).then(|| sum / n as f64)
+            let layers: Vec<(f64, usize)> = (c.parameters.iter())
+                .filter_map(|p| pick(p.kind).map(|layer| (p.value, c.layer_samples(layer))))
+                .collect();
+            edrill::calibrate::one_soil(&layers)
         };
         let eta = match s.power.as_ref().map(|p| &p.tool.efficiency) {
             Some(ToolEfficiency::Constant(eta)) => Some(*eta),
@@ -269,7 +262,7 @@ impl CalibrationStudy {
         if c.layers.layers.len() > 1 {
             warnings.push(format!(
                 "{} layers found; the scenario takes one soil: its SE is their mean weighted by \
-                 cutting samples",
+                 their samples",
                 c.layers.layers.len()
             ));
         }

@@ -243,6 +243,17 @@ pub fn run(args: &Args) -> Result<()> {
                     low_95: p.low_95,
                     high_95: p.high_95,
                 })
+                // Each layer's samples: what its value weighs in the one soil a scenario takes.
+                .chain(r.layers.iter().enumerate().map(|(k, l)| {
+                    edrill_scenario::library::StoredParameter {
+                        name: format!("{}[{k}]", edrill_scenario::library::LAYER_SAMPLES),
+                        unit: "1".into(),
+                        value: l.samples as f64,
+                        standard_error: 0.0,
+                        low_95: l.samples as f64,
+                        high_95: l.samples as f64,
+                    }
+                }))
                 .collect(),
         };
         edrill_scenario::library::Library::open(&args.library)?.save(&record)?;

@@ -309,6 +309,14 @@ pub struct Calibration {
 }
 
 impl Calibration {
+    /// The samples of layer `layer` (what [`super::one_soil`] weighs it by; 1 past the last).
+    pub fn layer_samples(&self, layer: usize) -> usize {
+        self.layers
+            .layers
+            .get(layer)
+            .map_or(1, |l| l.samples.max(1))
+    }
+
     /// The parameter of `kind`, if fitted.
     pub fn parameter(&self, kind: ParameterKind) -> Option<&Parameter> {
         self.parameters.iter().find(|p| p.kind == kind)

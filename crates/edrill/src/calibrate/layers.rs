@@ -25,6 +25,18 @@ pub struct Layer {
     pub samples: usize,
 }
 
+/// One soil from per-layer values `(value, samples)`: their mean weighted by each layer's
+/// samples (a layer of no sample weighs as one), `None` for no layer. A scenario takes one soil;
+/// this is the one reduction of a calibration's layers to it, for `--write-scenario` and for a
+/// kept calibration's `take = ["soil"]` alike.
+pub fn one_soil(layers: &[(f64, usize)]) -> Option<f64> {
+    let (sum, n) = (layers.iter()).fold((0.0, 0usize), |(sum, n), &(value, samples)| {
+        let w = samples.max(1);
+        (sum + value * w as f64, n + w)
+    });
+    (n > 0).then(|| sum / n as f64)
+}
+
 /// Layers found, in increasing measured length, and the boundaries between them.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ChangePoints {

@@ -73,7 +73,7 @@ pub use fit::{
     BootstrapInterval, Calibration, CalibrationError, CalibrationInput, CutUnknowns, DriveKind,
     FitOptions, Parameter, ParameterKind, Residual, bootstrap, calibrate,
 };
-pub use layers::{ChangePoints, Layer, find_layers};
+pub use layers::{ChangePoints, Layer, find_layers, one_soil};
 pub use segment::{OperatingPoint, SampleKind, Segmentation, Segmenter, operating_points, segment};
 
 /// A drive log in SI, one entry per sample in each channel, in time order. A value that was not
