@@ -42,7 +42,7 @@ pub struct JobContext<'a> {
     /// The `[cutting]` law of every pass that cuts.
     pub law: edrill::cutting::CuttingLaw,
     /// `[crossing.pipe]`, the pipe the pullback pulls when the scenario gives one.
-    pub(crate) product_pipe: Option<crate::crossing::JobPipe>,
+    pub(crate) product_pipe: Option<crate::product_pipe::JobPipe>,
 }
 
 /// The job's data that is not in the rest of the scenario.
@@ -317,26 +317,10 @@ fn pass(
     ))
 }
 
-/// What fills a product pipe during its pull: `empty` (default) or `water`.
-pub(crate) fn pipe_fill(
-    src: &Source,
-    raw: Option<&Spanned<String>>,
-    field: &str,
-) -> R<edrill::pullback::PipeFill> {
-    use edrill::pullback::PipeFill;
-    match raw {
-        None => Ok(PipeFill::Empty),
-        Some(v) => match src.choice(v, field, &["empty", "water"])? {
-            "water" => Ok(PipeFill::Filled { density: 1000.0 }),
-            _ => Ok(PipeFill::Empty),
-        },
-    }
-}
-
 /// The ASTM F1962 pull of `[crossing.pipe]` along the bore's design, in a hole of `hole` m.
 fn crossing_pipe_pull(
     src: &Source,
-    c: &crate::crossing::JobPipe,
+    c: &crate::product_pipe::JobPipe,
     design: &edrill::bore::HddDesign,
     hole: f64,
     ctx: &JobContext,
@@ -378,7 +362,7 @@ fn pipe_pull(
             "the ASTM F1962 pull needs the bore as a `design` (entry and exit angles, depth)",
         )
     })?;
-    let fill = pipe_fill(src, p.fill.as_ref(), &f("fill"))?;
+    let fill = crate::product_pipe::pipe_fill(src, p.fill.as_ref(), &f("fill"))?;
     let surface_length = src.quantity_or(
         &p.surface_length,
         &f("surface_length"),

@@ -9,6 +9,7 @@
 //! - `files`: the data files a scenario names (survey, efficiency map), parsed into points;
 //! - `resolve` (the core sections) and one module per further section (`power`, `job`, `battery`,
 //!   `torsion`, `tracks`, `crossing`, `compare`): each validates its section into a spec;
+//!   `product_pipe` reads `[crossing.pipe]`, which the job's pullback and the design check share;
 //! - `convert`: every conversion of a [`Scenario`] into the model library's inputs.
 //!
 //! - `scenario`: the validated [`Scenario`] and [`load`]/[`parse_str`].
@@ -30,6 +31,7 @@ pub mod library;
 pub mod limits;
 pub mod optimize;
 pub mod power;
+mod product_pipe;
 mod raw;
 mod resolve;
 mod scenario;

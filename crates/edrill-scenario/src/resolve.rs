@@ -68,7 +68,7 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
         .as_ref()
         .map(|t| crate::tracks::resolve(src, t))
         .transpose()?;
-    let product_pipe = crate::crossing::job_pipe(src, &raw)?;
+    let product_pipe = crate::product_pipe::job_pipe(src, &raw)?;
     let job = raw
         .job
         .as_ref()

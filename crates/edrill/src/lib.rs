@@ -4,6 +4,21 @@
 //! in SI units (see each field's doc). The paper implemented is described in the repository's
 //! `README.md`; each module says which of its equations it follows and what it leaves out.
 
+//! The modules stand in layers, each using only its own and those below it (the test
+//! `tests/layers.rs` holds the crate to it):
+//!
+//! ```text
+//! checks, studies  fracout  envelope  explore  calibrate  diesel
+//! job              mission
+//! pipe             pullback  pipe
+//! energy           fuel  battery
+//! dynamics         torsion
+//! rig              hydraulics  rig  cutting  tracks
+//! string           rods  friction  string
+//! site             bore  soils
+//! core             units  ode
+//! ```
+
 // `!(x > 0.0)` is how a NaN input is refused along with the out-of-range ones.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 #![warn(missing_docs)]
@@ -17,6 +32,7 @@ pub mod envelope;
 pub mod explore;
 pub mod fracout;
 pub mod friction;
+pub mod fuel;
 pub mod hydraulics;
 pub mod mission;
 mod ode;

@@ -16,7 +16,7 @@
 
 use super::soc::{PowerSample, simulate_soc};
 use super::{BatteryError, Charger, Pack};
-use crate::diesel::{Engine, Fuel};
+use crate::fuel::{Engine, Fuel};
 
 /// The plan for one pack and job.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -194,7 +194,7 @@ mod tests {
         let fuel = Fuel::default();
         let engine = Engine {
             rated_power: 40e3,
-            fuel: crate::diesel::FuelModel::Willans {
+            fuel: crate::fuel::FuelModel::Willans {
                 marginal_efficiency: 0.4,
                 loss: 5e3,
             },

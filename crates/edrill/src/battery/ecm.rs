@@ -45,7 +45,7 @@
 //! Resistances that depend on temperature, SOC or current (constant here); hysteresis; entropic
 //! heat; cell-to-cell imbalance and the BMS's balancing; the converter between the pack and the
 //! drives (its loss is in the job's drive losses); the SOC is the model's true state, not an
-//! estimate. When the pack derates, the job is not told (the [`crate::mission::EnergySource`]
+//! estimate. When the pack derates, the job is not told (the [`super::EnergySource`]
 //! trait carries only the state of charge): the shortfall is reported by the pack.
 
 use super::BatteryError;
@@ -577,7 +577,7 @@ pub struct EcmRun {
     pub cell_throughput: f64,
 }
 
-/// The pack in a run: state and record. Implements [`crate::mission::EnergySource`].
+/// The pack in a run: state and record. Implements [`super::EnergySource`].
 #[derive(Debug, Clone)]
 pub struct EcmState {
     pack: EcmPack,
@@ -1073,7 +1073,7 @@ impl EcmState {
 
 /// The pack as the job's energy source: each call is one [`EcmState::step`]. A refused step
 /// reads as a source that cannot deliver.
-impl crate::mission::EnergySource for EcmState {
+impl super::EnergySource for EcmState {
     fn draw(&mut self, power: f64, dt: f64, anchored: bool) -> Option<f64> {
         self.step(power, dt, anchored).ok().flatten()
     }
@@ -1082,13 +1082,8 @@ impl crate::mission::EnergySource for EcmState {
         self.step_whole(power, dt, anchored)
     }
 
-    fn stop(&self) -> Option<crate::mission::Interruption> {
-        self.run
-            .ended
-            .map(|e| crate::mission::Interruption::PackLimit {
-                at_s: e.time,
-                limit: e.limit,
-            })
+    fn stop(&self) -> Option<LimitEvent> {
+        self.run.ended
     }
 }
 

@@ -377,5 +377,27 @@ pub fn autonomy(pack: &Pack, load: f64, charger: Charger) -> Result<Option<f64>,
     }
 }
 
+/// Where the job's electricity comes from: a battery, or the grid for a job without one
+/// (`crate::mission::Job::simulate` draws each step from it).
+pub trait EnergySource {
+    /// Draw `power` (W) for `dt` (s), with the floating charge available when `anchored`.
+    /// Returns the state of charge after the step (0-1), or None once the source cannot deliver.
+    fn draw(&mut self, power: f64, dt: f64, anchored: bool) -> Option<f64>;
+
+    /// Draw `power` for `dt` as [`EnergySource::draw`] does, but only if the source delivers
+    /// the whole step: the state of charge after it, or None having drawn nothing (the job then
+    /// takes controller steps over it, and ends in the one where the source stops). The default
+    /// cannot tell, and draws nothing: such a source is drawn from step by controller step.
+    fn draw_whole(&mut self, _power: f64, _dt: f64, _anchored: bool) -> Option<f64> {
+        None
+    }
+
+    /// Which of its limits the source met, once `draw` has returned None (an equivalent-circuit
+    /// pack's current, voltage or temperature); None reads as an empty battery.
+    fn stop(&self) -> Option<ecm::LimitEvent> {
+        None
+    }
+}
+
 #[cfg(test)]
 mod tests;

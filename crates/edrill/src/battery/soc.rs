@@ -468,7 +468,7 @@ pub fn simulate_soc(
 
 /// The counter as the mission's energy source: each call is one [`SocCounter::step`]. A refused
 /// step (a non-finite power or step) reads as a source that cannot deliver.
-impl crate::mission::EnergySource for SocCounter {
+impl super::EnergySource for SocCounter {
     fn draw(&mut self, power: f64, dt: f64, anchored: bool) -> Option<f64> {
         self.step(power, dt, anchored).ok().flatten()
     }

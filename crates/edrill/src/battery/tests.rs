@@ -635,7 +635,7 @@ fn refusals_name_the_bad_input() {
 fn stepping_with_constant_power_matches_the_closed_forms() {
     // Steps of 1 s at 25 kW with 3.5 kW anchored on a typical pack: runs out at the autonomy
     // formula (relative 1e-9), and the stored energy obeys the balance (relative 1e-9).
-    use crate::mission::EnergySource;
+    use crate::battery::EnergySource;
     let pack = Pack::typical(50.0 * KWH);
     let mut counter = SocCounter::new(&pack, Charger::single_phase(), 1.0).unwrap();
     let mut steps = 0;
@@ -666,7 +666,7 @@ fn stepping_with_constant_power_matches_the_closed_forms() {
 #[test]
 fn a_whole_step_is_drawn_only_if_the_pack_lasts_it() {
     // A lossless 50 kWh pack 50 % above its floor holds 25 kWh: one hour at 25 kW.
-    use crate::mission::EnergySource;
+    use crate::battery::EnergySource;
     let pack = Pack::lossless(50.0 * KWH);
     let floor = 1.0 - pack.depth_of_discharge;
     let start = floor + 0.5;

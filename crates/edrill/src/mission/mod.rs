@@ -39,6 +39,7 @@
 
 pub mod state;
 
+pub use crate::battery::EnergySource;
 use crate::bore::BorePath;
 use crate::cutting::{CuttingLaw, ToolFace};
 use crate::friction::{StringGeometry, TorqueDragInput, rig_loads_with_tool_at};
@@ -282,27 +283,6 @@ impl DynamicStroke {
             after_s: at,
             windup_rad: self.run.max_windup_rad,
         })
-    }
-}
-
-/// Where the electricity comes from: a battery, or the grid for a job without one.
-pub trait EnergySource {
-    /// Draw `power` (W) for `dt` (s), with the floating charge available when `anchored`.
-    /// Returns the state of charge after the step (0-1), or None once the source cannot deliver.
-    fn draw(&mut self, power: f64, dt: f64, anchored: bool) -> Option<f64>;
-
-    /// Draw `power` for `dt` as [`EnergySource::draw`] does, but only if the source delivers
-    /// the whole step: the state of charge after it, or None having drawn nothing (the job then
-    /// takes controller steps over it, and ends in the one where the source stops). The default
-    /// cannot tell, and draws nothing: such a source is drawn from step by controller step.
-    fn draw_whole(&mut self, _power: f64, _dt: f64, _anchored: bool) -> Option<f64> {
-        None
-    }
-
-    /// Why the source stopped delivering, once `draw` has returned None; None reads as an empty
-    /// battery.
-    fn stop(&self) -> Option<Interruption> {
-        None
     }
 }
 
@@ -1456,7 +1436,12 @@ impl Job {
                 step.sample.state_of_charge = src.draw(step.sample.power.total(), dt, anchored);
                 if step.sample.state_of_charge.is_none() {
                     match src.stop() {
-                        Some(why) => step.seen.stalled = Some(why),
+                        Some(e) => {
+                            step.seen.stalled = Some(Interruption::PackLimit {
+                                at_s: e.time,
+                                limit: e.limit,
+                            })
+                        }
                         None => step.seen.battery_empty = true,
                     }
                 }

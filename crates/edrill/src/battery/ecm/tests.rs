@@ -1,5 +1,5 @@
 use super::*;
-use crate::mission::EnergySource;
+use crate::battery::EnergySource;
 
 /// A 100 Ah cell of the chemistry with two RC pairs (τ 30 s and 600 s), one cell per pack.
 fn two_rc_cell(chemistry: Chemistry) -> EcmPack {

@@ -1,0 +1,194 @@
+//! The engine and its fuel: how a diesel engine turns fuel into brake power (a Willans line or a
+//! fuel map) and the fuel's heating value, density, CO₂ and price. The diesel-hydraulic rig
+//! ([`crate::diesel`]) and a generator charging the pack ([`crate::battery::charging`]) burn it.
+//!
+//! A Willans line (REFERENCES.md): `P_fuel = (P_brake + P_loss)/e` while running, with `e` the
+//! marginal efficiency and `P_loss` the friction and idle loss, so the idle fuel power is
+//! `P_loss/e`. Or a fuel map: fuel flow against brake power, linear between points (a measured
+//! BSFC curve turned into flow). Fuel defaults: IPCC 2006 (see [`Fuel::default`]).
+//!
+//! Left out: the engine's speed (governed or not), its transients and warm-up.
+
+use serde::Serialize;
+
+/// Why an input was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DieselError {
+    /// An input that must be positive is zero, negative, NaN or infinite.
+    #[error("{what} must be positive and finite, got {value}")]
+    NotPositive {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An efficiency does not lie in (0, 1].
+    #[error("{what} must lie in (0, 1], got {value}")]
+    NotFraction {
+        /// Name of the efficiency.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An input is negative, NaN or infinite.
+    #[error("{what} must be zero or positive and finite, got {value}")]
+    Negative {
+        /// Name of the offending input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The fuel map is invalid (fewer than two points, powers not increasing, a bad flow): what is wrong.
+    #[error("fuel map: {0}")]
+    FuelMap(String),
+}
+
+/// How the engine turns fuel into brake power.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FuelModel {
+    /// `P_fuel = (P_brake + loss)/marginal_efficiency`.
+    Willans {
+        /// Marginal efficiency `e` (0, 1] (about 0.40-0.45 for a modern diesel).
+        marginal_efficiency: f64,
+        /// Friction and idle loss `P_loss`, W.
+        loss: f64,
+    },
+    /// Fuel mass flow (kg/s) against brake power (W), increasing powers from 0 (idle) to at
+    /// least the rated power; linear between points.
+    Map(Vec<(f64, f64)>),
+}
+
+/// The engine (SI).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Engine {
+    /// Rated brake power, W.
+    pub rated_power: f64,
+    /// How fuel turns into brake power: a Willans line or a fuel map.
+    pub fuel: FuelModel,
+}
+
+impl Engine {
+    /// A Willans-line engine with its idle fuel flow (kg/s): `P_loss = e·LHV·ṁ_idle`.
+    pub fn willans_from_idle(
+        rated_power: f64,
+        marginal_efficiency: f64,
+        idle_fuel_flow: f64,
+        fuel: &Fuel,
+    ) -> Self {
+        Self {
+            rated_power,
+            fuel: FuelModel::Willans {
+                marginal_efficiency,
+                loss: marginal_efficiency * fuel.lower_heating_value * idle_fuel_flow,
+            },
+        }
+    }
+
+    /// Checks the rating and the fuel model (positive rating and Willans efficiency, a valid map).
+    pub fn validate(&self) -> Result<(), DieselError> {
+        positive("rated power (W)", self.rated_power)?;
+        match &self.fuel {
+            FuelModel::Willans {
+                marginal_efficiency,
+                loss,
+            } => {
+                fraction("marginal efficiency", *marginal_efficiency)?;
+                non_negative("engine loss power (W)", *loss)?;
+            }
+            FuelModel::Map(points) => {
+                if points.len() < 2 {
+                    return Err(DieselError::FuelMap("needs at least two points".into()));
+                }
+                if points[0].0 != 0.0 {
+                    return Err(DieselError::FuelMap(
+                        "the first point must be idle (0 W)".into(),
+                    ));
+                }
+                for w in points.windows(2) {
+                    if !(w[1].0 > w[0].0) || !(w[1].1 >= w[0].1) {
+                        return Err(DieselError::FuelMap(
+                            "powers must increase and fuel flows must not fall".into(),
+                        ));
+                    }
+                }
+                if points.iter().any(|p| !(p.1 >= 0.0 && p.1.is_finite())) {
+                    return Err(DieselError::FuelMap("fuel flows must be ≥ 0".into()));
+                }
+                if points[points.len() - 1].0 < self.rated_power {
+                    return Err(DieselError::FuelMap(
+                        "the map must reach the rated power".into(),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Fuel mass flow at a brake power (W, clamped to `[0, rated]`), kg/s.
+    pub fn fuel_flow(&self, brake_power: f64, fuel: &Fuel) -> f64 {
+        let p = brake_power.clamp(0.0, self.rated_power);
+        match &self.fuel {
+            FuelModel::Willans {
+                marginal_efficiency,
+                loss,
+            } => (p + loss) / marginal_efficiency / fuel.lower_heating_value,
+            FuelModel::Map(points) => {
+                let i = points
+                    .partition_point(|q| q.0 <= p)
+                    .clamp(1, points.len() - 1);
+                let (a, b) = (points[i - 1], points[i]);
+                a.1 + (b.1 - a.1) * (p - a.0) / (b.0 - a.0)
+            }
+        }
+    }
+}
+
+/// The fuel's properties and price.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Fuel {
+    /// J/kg
+    pub lower_heating_value: f64,
+    /// kg/m³
+    pub density: f64,
+    /// Tank-to-wheel CO₂ per litre, kg/L (per 1e-3 m³).
+    pub co2_per_litre: f64,
+    /// Price per litre (currency of the scenario).
+    pub price_per_litre: f64,
+}
+
+impl Default for Fuel {
+    /// IPCC 2006 defaults (see the module doc); price 1.6 per litre (illustrative).
+    fn default() -> Self {
+        Self {
+            lower_heating_value: 43.0e6,
+            density: 832.0,
+            co2_per_litre: 74_100e-12 * 43.0e6 * 0.832,
+            price_per_litre: 1.6,
+        }
+    }
+}
+
+pub(crate) fn positive(what: &'static str, value: f64) -> Result<(), DieselError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(DieselError::NotPositive { what, value })
+    }
+}
+
+pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<(), DieselError> {
+    if value >= 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(DieselError::Negative { what, value })
+    }
+}
+
+pub(crate) fn fraction(what: &'static str, value: f64) -> Result<(), DieselError> {
+    if value > 0.0 && value <= 1.0 {
+        Ok(())
+    } else {
+        Err(DieselError::NotFraction { what, value })
+    }
+}
