@@ -17,6 +17,8 @@
 //! reports `edrill-study`'s; this crate only converts. Left out: sweeps, optimisation and
 //! calibration.
 
+#![deny(missing_docs)]
+
 use edrill::battery::{AutonomyTable, autonomy_table_for_job, autonomy_table_for_mean_load};
 use edrill::mission::JobResult;
 use edrill_study::{Progress, Study};

@@ -31,7 +31,9 @@ use toml::Spanned;
 /// The validated `[compare]` section, SI.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CompareSpec {
+    /// The diesel-hydraulic rig compared.
     pub diesel: DieselRig,
+    /// The grid that charges the electric rig.
     pub grid: Grid,
 }
 

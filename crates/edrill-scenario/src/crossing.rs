@@ -78,6 +78,7 @@ pub struct CrossingSpec {
     pub hole_diameter: f64,
     /// `(horizontal distance, elevation above the entry)`, m.
     pub ground: Option<Vec<(f64, f64)>>,
+    /// Utilities and obstacles to keep clear of.
     pub obstacles: Vec<Obstacle>,
     /// The product pipe and its pull (`[crossing.pipe]`, `[crossing.pullback]`).
     pub pullback: Option<PullbackSpec>,
@@ -90,6 +91,7 @@ pub struct CrossingSpec {
 /// The pullback check's inputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PullbackSpec {
+    /// The F1962 pull and pipe check's input.
     pub check: PullbackCheckInput,
     /// Pull speed, m/s (the job's pullback advance, else the bore over the duration).
     pub advance: f64,
@@ -102,8 +104,11 @@ pub struct PullbackSpec {
 /// The frac-out check's inputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FracOutSpec {
+    /// The soil layers and groundwater.
     pub soil: SoilProfile,
+    /// The factor of safety the check requires.
     pub required_safety_factor: f64,
+    /// The drilling fluid in the annulus.
     pub fluid: edrill::hydraulics::Fluid,
     /// Tool positions sampled per ream.
     pub positions: usize,
@@ -120,6 +125,7 @@ pub struct Ctx {
 }
 
 impl Ctx {
+    /// The context for a fluid of `density` and the pump's pressure model.
     pub fn new(density: f64, pressure: &edrill::hydraulics::PressureModel) -> Self {
         Self {
             density,

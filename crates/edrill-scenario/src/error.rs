@@ -14,6 +14,7 @@ pub struct ScenarioError {
     pub column: usize,
     /// Dotted path of the field, e.g. `rods.outer_diameter`; empty when unknown.
     pub field: String,
+    /// What was expected, in words.
     pub message: String,
 }
 
@@ -39,7 +40,9 @@ impl std::error::Error for ScenarioError {}
 /// A scenario's text, to turn byte spans into lines.
 #[derive(Debug, Clone)]
 pub struct Source<'a> {
+    /// The file's name, for messages.
     pub name: &'a str,
+    /// Its whole text.
     pub text: &'a str,
 }
 

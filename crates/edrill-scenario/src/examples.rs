@@ -3,14 +3,18 @@
 /// An embedded scenario.
 #[derive(Debug, Clone, Copy)]
 pub struct Example {
+    /// The example's name (`edrill example NAME`).
     pub name: &'static str,
+    /// What it shows, in one line.
     pub summary: &'static str,
+    /// Its TOML text.
     pub text: &'static str,
 }
 
 /// The default job: the paper's reference rig reaming a 200 m crossing in claystone.
 pub const DEFAULT_EXAMPLE: &str = "reference";
 
+/// Every embedded example, the default first.
 pub const EXAMPLES: &[Example] = &[
     Example {
         name: "reference",

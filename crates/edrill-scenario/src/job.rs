@@ -36,6 +36,7 @@ pub struct JobContext<'a> {
     pub specific_energy: Option<f64>,
     /// The bore's design, when given as one (the pipe pull needs it).
     pub design: Option<edrill::bore::HddDesign>,
+    /// The drilling fluid's density, kg/m³.
     pub fluid_density: f64,
     /// c_hidr of `[pump]`, the default of every pass.
     pub flow_ratio: f64,

@@ -17,6 +17,8 @@
 //! This crate reads the scenario file and the files it names; the model library never does.
 //! This file only declares and re-exports.
 
+#![deny(missing_docs)]
+
 pub mod battery;
 pub mod calibrated;
 pub mod compare;

@@ -23,24 +23,34 @@ type R<T> = Result<T, ScenarioError>;
 /// Validated power and envelope inputs.
 #[derive(Debug, Clone)]
 pub struct PowerSpec {
+    /// The soil cut.
     pub soil: Soil,
     /// The `[cutting]` law.
     pub law: CuttingLaw,
+    /// The tool (face and efficiency).
     pub tool: Tool,
+    /// Pump flow over the hole volume rate (the paper's c_hidr).
     pub flow_ratio: f64,
+    /// How the pump pressure grows with the string.
     pub pressure: PressureModel,
+    /// The rig's drives and pump.
     pub rig: Rig,
+    /// The envelope sweep's settings.
     pub envelope: EnvelopeSpec,
 }
 
+/// The `[envelope]` section: the sweep's thrusts, lengths and grid.
 #[derive(Debug, Clone)]
 pub struct EnvelopeSpec {
     /// N; one unused entry under the bit–rock law, which sets the thrust at each point.
     pub thrusts: Vec<f64>,
     /// m
     pub lengths: Vec<f64>,
+    /// Largest k_power (mast over rotary power of the cut).
     pub max_k_power: f64,
+    /// The operation the envelope looks at.
     pub operation: Operation,
+    /// The sweep's grid.
     pub grid: Grid,
 }
 
@@ -66,7 +76,9 @@ fn unit_number(src: &Source, n: &Spanned<f64>, field: &str) -> R<f64> {
 /// The rig's drives and pump: `[pump]` and `[drives]`, the reference rig where absent.
 #[derive(Debug, Clone)]
 pub struct RigSpec {
+    /// The rig's drives and pump.
     pub rig: Rig,
+    /// How the pump pressure grows with the string.
     pub pressure: PressureModel,
     /// c_hidr
     pub flow_ratio: f64,

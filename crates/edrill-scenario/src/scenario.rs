@@ -46,8 +46,10 @@ pub struct Scenario {
     pub warnings: Vec<String>,
 }
 
+/// The bore: its path and, when designed, the HDD design.
 #[derive(Debug, Clone)]
 pub struct Bore {
+    /// The bore path.
     pub path: BorePath,
     /// The design and its five pieces, when the bore was given as an HDD design.
     pub design: Option<(HddDesign, DesignSolution)>,
@@ -67,8 +69,10 @@ pub enum Motion {
     Rotate,
 }
 
+/// The `[operation]`: what `torque-drag`, `envelope` and `torsion` look at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint {
+    /// Push (pilot), pull (reaming) or rotate.
     pub motion: Motion,
     /// Measured length of the tool from the entry, m.
     pub tool_position: f64,

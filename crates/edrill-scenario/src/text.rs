@@ -42,8 +42,11 @@ pub type Q = Spanned<QuantityText>;
 /// The sign a field must have.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Sign {
+    /// Any finite value.
     Any,
+    /// Zero or positive.
     NonNegative,
+    /// Strictly positive.
     Positive,
 }
 

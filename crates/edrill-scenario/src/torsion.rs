@@ -42,13 +42,19 @@ use toml::Spanned;
 /// The validated `[torsion]` section, SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorsionSpec {
+    /// Lumped elements n_d.
     pub elements: usize,
+    /// The reamer's face.
     pub face: ToolFace,
     /// kg·m².
     pub tool_inertia: f64,
+    /// Damping ratio of the lowest torsional mode.
     pub damping_ratio: f64,
+    /// The tool's efficiency η_tool.
     pub efficiency: f64,
+    /// Teale split W_md/W_rd at the commanded point.
     pub k_power: f64,
+    /// The wall's friction law.
     pub law: FrictionLaw,
     /// kg·m².
     pub rotary_inertia: f64,
@@ -58,12 +64,15 @@ pub struct TorsionSpec {
     pub duration: f64,
     /// s.
     pub output_interval: f64,
+    /// The string's axial springs on.
     pub axial_compliance: bool,
     /// kg.
     pub tool_mass: f64,
     /// The mud's rheology (its annulus is set from the rods and the tool); `None`: no mud.
     pub mud: Option<BinghamMud>,
+    /// Soft-torque rotary control on.
     pub soft_torque: bool,
+    /// The mast's anti-stall back-off, when on.
     pub feed_back_off: Option<FeedBackOff>,
     /// s.
     pub feed_delay: f64,

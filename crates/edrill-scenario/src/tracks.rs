@@ -46,10 +46,13 @@ pub struct ManoeuvreOverrides {
 /// The validated `[tracks]` section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TracksSpec {
+    /// The undercarriage.
     pub vehicle: Vehicle,
+    /// The terrain it runs on.
     pub soil: TerrainSoil,
     /// Name of the manoeuvre to run (accelerate, climb, pivot, turn).
     pub manoeuvre: String,
+    /// The manoeuvre's settings the scenario changes.
     pub overrides: ManoeuvreOverrides,
     /// Distance for the there-and-back transit energy, m.
     pub transit_distance: f64,

@@ -21,7 +21,7 @@
 
 // `!(x > 0.0)` is how a NaN input is refused along with the out-of-range ones.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 pub mod battery;
 pub mod bore;

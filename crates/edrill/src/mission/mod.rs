@@ -28,6 +28,10 @@
 //! pullback's returns split between the two ends of the bore as the frac-out check's do:
 //! [`returns`]).
 //!
+//! Its length (about 1 700 lines) is the state machine's one loop and the step it takes: the
+//! phases' loads, the limits, the battery draw and the adaptive stepping act on one step's
+//! state; the parts that stand alone are submodules (`state`, `returns`).
+//!
 //! Power of each consumer is its mechanical (or hydraulic shaft) output; each drive's loss is
 //! `P/η − P` and is reported as one more consumer, so the consumers add up to the electrical power
 //! drawn. A drive that is driven backwards (the mast holding back the string's weight) brakes into

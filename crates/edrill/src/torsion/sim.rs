@@ -1,4 +1,8 @@
 //! Time integration of the chain with its drives, wall friction and tool (see the module doc).
+//!
+//! Its length (about 1 300 lines) is one right-hand side: the drives, the wall, the tool and
+//! the axial chain share the state layout and the scratch of one evaluation, and split apart
+//! they would pass that state through a dozen signatures.
 
 use super::TorsionError;
 use super::chain::{Chain, check_non_negative, check_positive};
