@@ -4,7 +4,7 @@
 //! Reading the log is the scenario crate's ([`edrill_scenario::drivelog`]); writing the values
 //! into a scenario's text is too ([`edrill_scenario::calibrated`]).
 
-use crate::{Context, Error, Result, Study};
+use crate::{Context, Error, Result, Study, Warning, WarningKind};
 use edrill::calibrate::DriveLog;
 use edrill::calibrate::{
     Calibration, CalibrationInput, CutUnknowns, DriveCalibration, FitOptions, Parameter,
@@ -150,7 +150,7 @@ pub struct CalibrationReport {
     /// Pairs of parameters the log cannot tell apart.
     pub confounded: Vec<(String, String)>,
     /// What to look at in the fit.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
     /// Each fitted sample: logged and fitted torque (N·m) and force (N).
     pub residuals: Vec<edrill::calibrate::Residual>,
     /// Each steady-state sample of the pump law: logged and fitted pressure (Pa).
@@ -201,7 +201,12 @@ fn report(
         residual_variance: c.residual_variance,
         degrees_of_freedom: c.degrees_of_freedom,
         confounded: c.confounded.iter().chain(&d.confounded).cloned().collect(),
-        warnings: c.warnings.iter().chain(&d.warnings).cloned().collect(),
+        warnings: (c.warnings.iter().chain(&d.warnings))
+            .map(|w| Warning {
+                kind: WarningKind::Calibration,
+                message: w.clone(),
+            })
+            .collect(),
         residuals: c.residuals.clone(),
         pressure_residuals: d.pressure_residuals.clone(),
     }

@@ -136,6 +136,8 @@ pub enum WarningKind {
     Scenario,
     /// The frac-out check: a phase below its required factor of safety, or the check not run.
     FracOut,
+    /// A calibration: a value outside its range, parameters confounded, samples left out.
+    Calibration,
 }
 
 /// A warning of a study: what it concerns and what it says. It serialises as its message, so
