@@ -57,6 +57,8 @@ enum Command {
     Calibrations(cmd::calibrations::Args),
     /// The job as one self-contained HTML page: scenario, figures, Table III, battery, limits.
     Report(cmd::report::Args),
+    /// The JSON Schema of a command's --json output.
+    Schema(cmd::schema::Args),
 }
 
 fn main() -> ExitCode {
@@ -82,6 +84,7 @@ fn main() -> ExitCode {
         Some(Command::Pullback(args)) => cmd::pullback::run(&args),
         Some(Command::FracOut(args)) => cmd::frac_out::run(&args),
         Some(Command::Report(args)) => cmd::report::run(&args),
+        Some(Command::Schema(args)) => cmd::schema::run(&args),
         Some(Command::Calibrate(args)) => cmd::calibrate::run(&args),
         Some(Command::Calibrations(args)) => cmd::calibrations::run(&args),
         Some(Command::Compare(args)) => cmd::compare::run(&args),

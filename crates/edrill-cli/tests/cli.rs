@@ -142,6 +142,7 @@ fn every_command_s_help_has_an_example_that_names_the_command() {
         "calibrate",
         "calibrations",
         "report",
+        "schema",
     ];
     for command in commands {
         let out = common::edrill(&[command, "--help"]);
@@ -157,4 +158,33 @@ fn every_command_s_help_has_an_example_that_names_the_command() {
             "{command}: {examples}"
         );
     }
+}
+
+#[test]
+fn the_schemas_in_docs_are_the_binarys() {
+    // docs/schema holds `edrill schema --out`'s files: a report type that changes without
+    // `edrill schema --out docs/schema` fails here (scripts/check_schemas.py checks the real
+    // outputs against them).
+    let docs = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/schema");
+    let dir = std::env::temp_dir().join(format!("edrill-schema-{}", std::process::id()));
+    let out = common::edrill(&["schema", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let listed = String::from_utf8_lossy(&common::edrill(&["schema"]).stdout).to_string();
+    for command in listed.lines() {
+        let name = format!("{command}.schema.json");
+        let made = std::fs::read_to_string(dir.join(&name)).unwrap();
+        let kept = std::fs::read_to_string(docs.join(&name))
+            .unwrap_or_else(|e| panic!("docs/schema/{name}: {e}"));
+        assert_eq!(
+            made, kept,
+            "docs/schema/{name} is stale: edrill schema --out docs/schema"
+        );
+    }
+    let unknown = common::edrill(&["schema", "nope"]);
+    assert!(!unknown.status.success());
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("frac-out"));
 }

@@ -85,6 +85,7 @@ pub enum LibraryError {
 
 /// One stored parameter (SI value).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct StoredParameter {
     /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`,
     /// `tool_efficiency[0]` (at an operating point), `base_pressure`, `pressure_per_metre`,
@@ -105,6 +106,7 @@ pub struct StoredParameter {
 
 /// One calibration as kept.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Record {
     /// Its unique name.
     pub name: String,

@@ -59,6 +59,7 @@ pub struct Bore {
 
 /// Direction of the string's axial motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Motion {
     /// Pushed into the hole (pilot bore).

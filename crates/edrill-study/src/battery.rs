@@ -50,6 +50,7 @@ impl Default for BatteryOptions {
 
 /// The pack settings every size shares.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PackSettings {
     /// Usable share of the nominal energy.
     pub depth_of_discharge: f64,
@@ -67,6 +68,7 @@ pub struct PackSettings {
 
 /// What `edrill battery --json` prints.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BatteryReport {
     /// The scenario's name.
     pub scenario: String,
@@ -108,6 +110,7 @@ impl BatteryReport {
 
 /// The job on the equivalent-circuit pack (`[battery] cells`).
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct EcmReport {
     /// The cells' chemistry.
     pub chemistry: Chemistry,
@@ -153,6 +156,7 @@ pub struct EcmReport {
 
 /// The charging plan for the job's days: overnight in what is left of 24 h.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ChargingReport {
     /// The night: what is left of 24 h after the job, h.
     pub night_h: f64,
@@ -172,6 +176,7 @@ pub struct ChargingReport {
 
 /// The season on the cells pack.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SeasonReport {
     /// Working days.
     pub working_days: usize,

@@ -80,6 +80,7 @@ pub struct CalibrateOptions {
 
 /// A fitted parameter as `--json` prints it.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ParameterRow {
     /// `mu_beta`, `se_over_eta[0]`, `specific_energy[0]`, `tool_efficiency`,
     /// `tool_efficiency[0]` (at an operating point), `base_pressure`, `pressure_per_metre`,
@@ -106,6 +107,7 @@ pub struct ParameterRow {
 
 /// What `edrill calibrate --json` prints.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CalibrationReport {
     /// The log's name.
     pub log: String,

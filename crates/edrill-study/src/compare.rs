@@ -10,6 +10,7 @@ use serde::Serialize;
 
 /// One phase of the job on both rigs.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ComparePhase {
     /// The phase, kebab case.
     pub name: String,
@@ -25,6 +26,7 @@ pub struct ComparePhase {
 
 /// The diesel-hydraulic rig on the job.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DieselSide {
     /// The engine's rated power, kW.
     pub engine_kw: f64,
@@ -50,6 +52,7 @@ pub struct DieselSide {
 
 /// The electric rig on the job.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ElectricSide {
     /// The job's energy, kWh.
     pub job_kwh: f64,
@@ -67,6 +70,7 @@ pub struct ElectricSide {
 
 /// What `edrill compare --json` prints.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CompareReport {
     /// The scenario's name.
     pub scenario: String,

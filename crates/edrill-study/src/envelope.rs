@@ -8,6 +8,7 @@ use serde::Serialize;
 
 /// One envelope: a thrust and a string length, its best point and what binds there.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct EnvelopeCase {
     /// The thrust on the tool face, N; `None`: the bit-rock law sets it at each point.
     pub thrust_n: Option<f64>,
@@ -31,6 +32,7 @@ pub struct EnvelopeCase {
 
 /// What `edrill envelope --json` prints; each field's name ends in its unit.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct EnvelopeReport {
     /// The scenario's name.
     pub scenario: String,

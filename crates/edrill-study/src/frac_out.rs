@@ -8,6 +8,7 @@ use serde::Serialize;
 
 /// What `edrill frac-out --json` prints; pressures in Pa, lengths in m.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FracOutReport {
     /// The scenario's name.
     pub scenario: String,

@@ -9,6 +9,7 @@ use serde::Serialize;
 
 /// One phase's row of the energy table (the paper's Table III) and of phases.csv.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PhaseRow {
     /// The phase's kind, kebab case (`pilot-bore`).
     pub name: String,
@@ -30,6 +31,7 @@ pub struct PhaseRow {
 
 /// Energy of each consumer, kWh.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ConsumersKwh {
     /// The rotary drive's output.
     pub rotary: f64,
@@ -61,6 +63,7 @@ impl ConsumersKwh {
 /// What `edrill run --json` prints: the job's totals, its phases and its consumers. Each
 /// field's name ends in its unit (`_h`, `_kwh`, `_kw`); states of charge are fractions.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct JobReport {
     /// The scenario's name.
     pub scenario: String,
@@ -95,6 +98,7 @@ pub struct JobReport {
 
 /// One row of the job's power series (`power.csv`): one step of the simulation.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PowerRow {
     /// Time since the job's start, s.
     pub t_s: f64,

@@ -27,6 +27,8 @@ pub mod job;
 pub mod optimize;
 pub mod plan;
 pub mod pullback;
+#[cfg(feature = "schema")]
+pub mod schema;
 pub mod sweep;
 pub mod torque_drag;
 pub mod torsion;

@@ -14,6 +14,7 @@ use std::cell::Cell as Counter;
 
 /// One point of the search: its settings and its job's figures.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct OptimizePoint {
     /// The variables' values, by path, in their units.
     pub settings: Vec<(String, f64)>,
@@ -31,6 +32,7 @@ pub struct OptimizePoint {
 
 /// What `edrill optimize --json` prints.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct OptimizeReport {
     /// The optimisation file.
     pub optimisation: String,

@@ -7,6 +7,7 @@ use serde::Serialize;
 
 /// What `edrill plan --json` prints; each field's name ends in its unit.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PlanReport {
     /// The scenario's name.
     pub scenario: String,

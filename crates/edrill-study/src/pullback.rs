@@ -9,6 +9,7 @@ use serde::Serialize;
 
 /// Water ballast in the pipe.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Ballast {
     /// The pipe filled with water while it is pulled, N.
     pub peak_pull_n: f64,
@@ -18,6 +19,7 @@ pub struct Ballast {
 
 /// What `edrill pullback --json` prints; each field's name ends in its unit (SI).
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PullbackReport {
     /// The scenario's name.
     pub scenario: String,

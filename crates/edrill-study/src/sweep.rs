@@ -103,6 +103,7 @@ const _: () = assert!(PHASE_COLUMNS.len() == PHASE_KINDS.len());
 
 /// One result's distribution over the cases.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Distribution {
     /// The result's column name.
     pub result: &'static str,
@@ -128,6 +129,7 @@ pub struct Distribution {
 
 /// The sweep's summary: what `edrill sweep --json` prints, beside the files written.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SweepSummary<'a> {
     /// The sweep's name.
     pub sweep: &'a str,
@@ -225,4 +227,15 @@ pub fn summary<'a>(sweep: &'a Sweep, rows: &[SweepRow], shard: (usize, usize)) -
         interrupted,
         results,
     }
+}
+
+/// What `edrill sweep --json` prints: the summary and the files written.
+#[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct SweepOutput<'a> {
+    /// The summary.
+    #[serde(flatten)]
+    pub summary: SweepSummary<'a>,
+    /// The files written, with their paths.
+    pub files: Vec<String>,
 }

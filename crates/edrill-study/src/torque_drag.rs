@@ -8,6 +8,7 @@ use serde::Serialize;
 /// What `edrill torque-drag --json` prints: the loads at the rig (SI) and along the string.
 /// Each field's name ends in its unit (`_m`, `_n`, `_nm`, `_w`).
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TorqueDragReport {
     /// The scenario's name.
     pub scenario: String,

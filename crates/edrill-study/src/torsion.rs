@@ -10,6 +10,7 @@ use serde::Serialize;
 
 /// What `edrill torsion --json` prints; each field's name ends in its unit.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TorsionReport {
     /// The scenario's name.
     pub scenario: String,

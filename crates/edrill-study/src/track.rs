@@ -10,6 +10,7 @@ use serde::Serialize;
 
 /// What `edrill track --json` prints; each field's name ends in its unit.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TrackReport {
     /// The scenario's name.
     pub scenario: String,

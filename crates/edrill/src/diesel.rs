@@ -46,6 +46,7 @@ use serde::Serialize;
 
 /// The hydraulic transmission's efficiencies, each in (0, 1].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Hydraulics {
     /// Hydraulic pump efficiency η_pump (volumetric × mechanical).
     pub pump: f64,
@@ -79,6 +80,7 @@ impl Hydraulics {
 
 /// The grid side of the electric rig.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Grid {
     /// CO₂ intensity, kg per J (kg/kWh ÷ 3.6e6).
     pub co2_per_joule: f64,
@@ -101,6 +103,7 @@ impl Default for Grid {
 
 /// The diesel rig and the fuel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DieselRig {
     /// The diesel engine (rating and fuel model).
     pub engine: Engine,
@@ -153,6 +156,7 @@ impl DieselRig {
 
 /// Fuel of one phase.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PhaseFuel {
     /// Index of the phase in the job's plan.
     pub phase: usize,
@@ -170,6 +174,7 @@ pub struct PhaseFuel {
 
 /// The diesel rig over the job.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DieselRun {
     /// Fuel of each phase, in the job's order.
     pub phases: Vec<PhaseFuel>,
@@ -252,6 +257,7 @@ pub fn diesel_run(rig: &DieselRig, job: &JobResult) -> Result<DieselRun, DieselE
 
 /// The electric rig's grid side over a job.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ElectricRun {
     /// The job's electrical energy at the pack terminals, J.
     pub job_energy: f64,

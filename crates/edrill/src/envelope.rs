@@ -58,6 +58,7 @@ const THRUST_LEVELS: usize = 33;
 
 /// What limits an operating point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Constraint {
     /// `k_power` above its bound (or the thrust alone takes more than the cut needs).
@@ -114,6 +115,7 @@ impl Constraint {
 
 /// Which way the string moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Operation {
     /// Pulled toward the rig (v > 0); the thrust on the reamer face is a pull at the rig.
@@ -174,6 +176,7 @@ impl StringInHole {
 
 /// The sweep (SI): advance speed magnitudes and rotary speeds, each a uniform grid.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Grid {
     /// m/s
     pub advance_min: f64,
@@ -246,6 +249,7 @@ pub enum EnvelopeError {
 
 /// All loads at one operating point.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PointLoads {
     /// m/s (magnitude)
     pub advance: f64,
@@ -285,6 +289,7 @@ pub struct PointLoads {
 
 /// The fastest feasible point.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BestPoint {
     /// All loads at the best point.
     pub loads: PointLoads,

@@ -372,6 +372,7 @@ pub fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
 /// step (half a rod at most, [`crate::mission::Stepping`]); the job's own limit checks, which
 /// end it, are at each step's ends.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LimitUse {
     /// Rotary torque over the torque its envelope gives at that speed.
     pub rotary: f64,
@@ -397,6 +398,7 @@ impl LimitUse {
 
 /// A job's figures as one row of a sweep.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct JobFigures {
     /// Duration, s.
     pub duration: f64,

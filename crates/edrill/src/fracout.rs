@@ -64,6 +64,7 @@ pub const WATER_UNIT_WEIGHT: f64 = 1000.0 * GRAVITY;
 
 /// How a layer is analysed.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum Strength {
     /// Cohesive, undrained: strength c_u, Pa.
@@ -82,6 +83,7 @@ pub enum Strength {
 
 /// One soil layer, from its top down to the next layer's top.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SoilLayer {
     /// Name of the layer (for output only).
     pub name: String,
@@ -97,6 +99,7 @@ pub struct SoilLayer {
 
 /// The soil along the bore.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SoilProfile {
     /// Layers from the ground down, tops increasing (the first at 0 m).
     pub layers: Vec<SoilLayer>,
@@ -360,6 +363,7 @@ pub struct PhasePressures {
 
 /// One row of the result.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FracRow {
     /// Name of the phase.
     pub phase: String,
@@ -378,6 +382,7 @@ pub struct FracRow {
 
 /// A phase's lowest factor.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PhaseSummary {
     /// Name of the phase.
     pub phase: String,
@@ -399,6 +404,7 @@ pub const NIL_ANNULAR_PRESSURE: f64 = 1.0;
 
 /// The frac-out check.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FracOut {
     /// Safety factor the check requires (allowable/annular).
     pub required_safety_factor: f64,

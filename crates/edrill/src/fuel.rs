@@ -45,6 +45,7 @@ pub enum DieselError {
 
 /// How the engine turns fuel into brake power.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum FuelModel {
     /// `P_fuel = (P_brake + loss)/marginal_efficiency`.
@@ -61,6 +62,7 @@ pub enum FuelModel {
 
 /// The engine (SI).
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Engine {
     /// Rated brake power, W.
     pub rated_power: f64,
@@ -146,6 +148,7 @@ impl Engine {
 
 /// The fuel's properties and price.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Fuel {
     /// J/kg
     pub lower_heating_value: f64,

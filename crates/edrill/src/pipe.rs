@@ -62,6 +62,7 @@ const PSI: f64 = 6_894.757_293_168;
 
 /// A PE grade.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum PeGrade {
     /// PE4710 high-density polyethylene (safe pull stress from the module doc's table).
     Pe4710,
@@ -97,6 +98,7 @@ pub const PE_APPARENT_MODULUS: f64 = 57_500.0 * PSI;
 
 /// A polyethylene product pipe.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PePipe {
     /// Material grade; sets the safe pull tensile stress `S(duration)`.
     pub grade: PeGrade,
@@ -116,6 +118,7 @@ pub struct PePipe {
 
 /// A steel product pipe.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SteelPipe {
     /// Specified minimum yield strength, Pa (API 5L X52: 359 MPa).
     pub smys: f64,
@@ -131,6 +134,7 @@ pub struct SteelPipe {
 
 /// The product pipe's material and section.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "material", rename_all = "lowercase")]
 pub enum PipeSpec {
     /// A polyethylene pipe, checked by the PPI method.
@@ -154,6 +158,7 @@ pub struct PipeLoad {
 
 /// PE stresses and allowables.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PeStresses {
     /// Tensile stress `σ_t = T/A`, Pa.
     pub tensile_stress_pa: f64,
@@ -185,6 +190,7 @@ pub struct PeStresses {
 
 /// Steel stresses and allowables (PRCI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SteelStresses {
     /// Tensile stress `f_t = T/A`, Pa.
     pub tensile_stress_pa: f64,
@@ -212,6 +218,7 @@ pub struct SteelStresses {
 
 /// Stresses of one pipe at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "material", rename_all = "lowercase")]
 pub enum Stresses {
     /// Stresses of a PE pipe.
@@ -548,6 +555,7 @@ pub struct PullbackCheckInput {
 
 /// One of F1962's points A–D.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PointCheck {
     /// F1962 point name: "A", "B", "C" or "D".
     pub name: &'static str,
@@ -569,6 +577,7 @@ pub struct PointCheck {
 
 /// One point along the pull.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PullRow {
     /// Pipe length pulled into the hole, m.
     pub pulled_in_m: f64,
@@ -582,6 +591,7 @@ pub struct PullRow {
 
 /// The pipe's check along the pull.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PullbackCheck {
     /// Largest pull on the pipe along the pullback, N.
     pub peak_pull_n: f64,
@@ -720,6 +730,7 @@ pub struct RigPullInput<'a> {
 
 /// The rig's pull over the pullback.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RigPull {
     /// Largest axial force at the rig, N, and the pipe length pulled in there, m.
     pub peak_rig_pull_n: f64,

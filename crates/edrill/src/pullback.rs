@@ -77,6 +77,7 @@ pub const HYDROKINETIC_PRESSURE: f64 = 10.0 * 4.448_221_615_260_5 / (0.0254 * 0.
 
 /// What is inside the pipe while it is pulled in.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum PipeFill {
     /// Empty (the usual case: a buoyant plastic pipe).
     Empty,
@@ -89,6 +90,7 @@ pub enum PipeFill {
 
 /// The product pipe (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ProductPipe {
     /// Outer diameter `D`, m.
     pub outer_diameter: f64,
@@ -102,6 +104,7 @@ pub struct ProductPipe {
 
 /// The F1962 geometry (SI, angles in rad), named by side (see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PullbackGeometry {
     /// α: bore angle below the horizontal at the pipe side (far from the rig), rad.
     pub pipe_side_angle: f64,
@@ -146,6 +149,7 @@ impl PullbackGeometry {
 
 /// Everything F1962 needs (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PullbackInput {
     /// The idealised F1962 bore: angles, depth and segment lengths.
     pub geometry: PullbackGeometry,
@@ -248,6 +252,7 @@ pub enum PullbackError {
 
 /// F1962 results (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PullbackLoads {
     /// `w_a`, N/m.
     pub weight_in_air: f64,

@@ -20,6 +20,7 @@ pub const KWH_PER_M3: f64 = 3.6e6;
 
 /// A soil and the energy per excavated volume it takes to cut it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Soil {
     /// Name the soil is looked up by (e.g. "claystone").
     pub name: String,

@@ -13,6 +13,7 @@ pub mod plan;
 pub mod pullback;
 pub mod report;
 pub mod run;
+pub mod schema;
 pub mod sweep;
 pub mod torque_drag;
 pub mod torsion;

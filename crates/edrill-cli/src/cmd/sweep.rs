@@ -7,7 +7,7 @@ use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array}
 use arrow_schema::{DataType, Field, Schema};
 use edrill_scenario::sweep::{Cell, Sweep};
 use edrill_study::sweep::{
-    PHASE_COLUMNS, SweepRow, SweepSummary, results, run_cases, shard_cases, summary,
+    PHASE_COLUMNS, SweepOutput, SweepRow, results, run_cases, shard_cases, summary,
 };
 use std::collections::HashMap;
 use std::io::Write;
@@ -279,7 +279,7 @@ fn run_with_env(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<()>
         set.commit()?;
         files.push(path.display().to_string());
     }
-    let summary = Summary {
+    let summary = SweepOutput {
         summary: summary(&sweep, &rows, shard),
         files,
     };
@@ -289,15 +289,7 @@ fn run_with_env(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<()>
     print_summary(&summary)
 }
 
-/// What `edrill sweep --json` prints: the summary and the files written.
-#[derive(serde::Serialize)]
-struct Summary<'a> {
-    #[serde(flatten)]
-    summary: SweepSummary<'a>,
-    files: Vec<String>,
-}
-
-fn print_summary(summary: &Summary) -> Result<()> {
+fn print_summary(summary: &SweepOutput) -> Result<()> {
     let (s, files) = (&summary.summary, &summary.files);
     let mut out = stdout();
     writeln!(

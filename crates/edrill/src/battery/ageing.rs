@@ -73,6 +73,7 @@ pub struct Stressors {
 
 /// Which published model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum AgeingModel {
     /// BLAST-Lite `Lfp_Gr_250AhPrismatic`.
     LfpGr250AhPrismatic,
@@ -267,6 +268,7 @@ fn sigmoid_state(y0: f64, dx: f64, y_inf: f64, k: f64, p: f64) -> f64 {
 
 /// The ageing state of a cell.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Ageing {
     /// The BLAST-Lite model the cell follows.
     pub model: AgeingModel,
@@ -338,6 +340,7 @@ impl Ageing {
 
 /// A season of working days on an equivalent-circuit pack.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Season {
     /// State of health (relative capacity) and resistance growth after each working day (and
     /// the rest that follows it).

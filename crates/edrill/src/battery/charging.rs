@@ -20,6 +20,7 @@ use crate::fuel::{Engine, Fuel};
 
 /// The plan for one pack and job.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ChargingPlan {
     /// Smallest charger (at the pack terminals) with which the days repeat, W; `None` when even a
     /// charger as large as the peak load does not.

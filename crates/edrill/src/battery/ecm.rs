@@ -57,6 +57,7 @@ pub const ZERO_CELSIUS: f64 = 273.15;
 
 /// Cell chemistry: picks the open-circuit voltage table and the default voltage limits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "UPPERCASE")]
 pub enum Chemistry {
     /// Lithium iron phosphate / graphite.
@@ -122,6 +123,7 @@ impl Chemistry {
 
 /// A piecewise-linear open-circuit voltage against SOC, with its exact integral.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct OcvTable {
     /// Breakpoints (SOC 0-1 increasing, from 0 to 1; OCV V increasing).
     pub points: Vec<(f64, f64)>,
@@ -188,6 +190,7 @@ impl OcvTable {
 
 /// One RC pair of the Thevenin circuit (per cell).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RcPair {
     /// Ω
     pub resistance: f64,
@@ -197,6 +200,7 @@ pub struct RcPair {
 
 /// One cell (SI).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Cell {
     /// Cell chemistry (LFP or NMC); sets the default OCV table and voltage window.
     pub chemistry: Chemistry,
@@ -291,6 +295,7 @@ impl Cell {
 
 /// Lumped thermal model of one cell (SI, temperatures in K).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Thermal {
     /// Heat capacity of one cell `C_th`, J/K.
     pub heat_capacity: f64,
@@ -359,6 +364,7 @@ impl Thermal {
 
 /// What the pack does when the power asked cannot be delivered within its limits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum LimitPolicy {
     /// End the job with the reason.
@@ -370,6 +376,7 @@ pub enum LimitPolicy {
 
 /// The pack (SI).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct EcmPack {
     /// The cell every position of the pack holds (all alike).
     pub cell: Cell,
@@ -468,6 +475,7 @@ impl EcmPack {
 
 /// Why the pack limited or ended.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "limit", rename_all = "kebab-case")]
 pub enum PackLimit {
     /// The usable energy ran out (SOC at the floor).
@@ -521,6 +529,7 @@ impl std::fmt::Display for PackLimit {
 
 /// A limit met at a time.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LimitEvent {
     /// s
     pub time: f64,
@@ -532,6 +541,7 @@ pub struct LimitEvent {
 
 /// What the pack went through (pack level unless said otherwise).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct EcmRun {
     /// s
     pub time: f64,

@@ -192,6 +192,7 @@ pub enum BatteryError {
 /// A battery pack (SI). Build with [`Pack::lossless`] or [`Pack::typical`] and adjust the fields;
 /// every computation calls [`Pack::validate`] first.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Pack {
     /// Nominal (nameplate) energy, J.
     pub nominal_energy: f64,
@@ -319,6 +320,7 @@ fn c_rate_power(c_rate: f64, nominal_energy: f64) -> f64 {
 
 /// A floating charger, available while the rig is anchored on site.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Charger {
     /// Power delivered to the pack while anchored, W (≥ 0).
     pub power: f64,

@@ -19,6 +19,7 @@ use super::{BatteryError, Charger, Pack};
 
 /// One sample of the rig's electrical demand on the pack.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PowerSample {
     /// Time, s.
     pub time: f64,
@@ -30,6 +31,7 @@ pub struct PowerSample {
 
 /// Samples where the pack's net terminal power went past a C-rate limit.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LimitExcess {
     /// Time of the first offending sample, s.
     pub first_time: f64,
@@ -68,6 +70,7 @@ impl LimitExcess {
 
 /// Result of counting the charge through a series.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SocRun {
     /// Sample times, s (ends at the run-out time if the pack ran out).
     pub times: Vec<f64>,

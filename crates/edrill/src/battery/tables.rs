@@ -19,6 +19,7 @@ use super::{BatteryError, Charger, Pack, autonomy};
 
 /// Autonomies, `autonomy[pack][charge]`, s (`None` = unbounded).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct AutonomyTable {
     /// Mean load the table was made for, W (`None` for a job).
     pub mean_load: Option<f64>,
@@ -193,6 +194,7 @@ pub fn job_autonomy(
 
 /// The smallest pack that carries a job, with its run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SmallestPack {
     /// Nominal energy, J.
     pub nominal_energy: f64,

@@ -32,6 +32,7 @@ pub struct HddDesign {
 
 /// Measured lengths of the five pieces, m.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DesignSolution {
     /// Straight entry tangent from the entry point, m.
     pub entry_tangent: f64,

@@ -25,6 +25,7 @@ pub use survey::SurveyStation;
 
 /// One point along the bore.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Station {
     /// Measured length from the entry point, m.
     pub s: f64,
@@ -93,6 +94,7 @@ pub enum BoreError {
 
 /// A bend tighter than the rods allow.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TightBend {
     /// Measured length where the bend starts, m.
     pub s_start: f64,

@@ -32,6 +32,7 @@ pub const PROFILE_STEP: f64 = 0.1;
 
 /// A utility or obstacle in the profile plane.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Obstacle {
     /// Name of the utility or obstacle (for output).
     pub name: String,
@@ -65,6 +66,7 @@ pub struct PlanInput<'a> {
 
 /// One rod of the plan.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RodRow {
     /// 1 for the first rod in the hole.
     pub rod: usize,
@@ -92,6 +94,7 @@ pub struct RodRow {
 
 /// The clearance reached to one obstacle.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ClearanceCheck {
     /// Name of the obstacle.
     pub name: String,
@@ -108,6 +111,7 @@ pub struct ClearanceCheck {
 
 /// One point of the profile (for plots).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ProfilePoint {
     /// Measured length from the entry, m.
     pub s_m: f64,
@@ -121,6 +125,7 @@ pub struct ProfilePoint {
 
 /// The plan.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Plan {
     /// One row per rod, at each rod's far end.
     pub rods: Vec<RodRow>,

@@ -46,6 +46,7 @@ pub const MIN_POWER_SHARE: f64 = 0.05;
 
 /// The pump pressure at a sample of a steady state: logged and fitted.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PressureResidual {
     /// Index of the sample in the log.
     pub sample: usize,
@@ -63,6 +64,7 @@ pub struct PressureResidual {
 
 /// A drive's electrical power at a delivering sample: logged and fitted.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PowerResidual {
     /// Which drive.
     pub drive: DriveKind,
@@ -78,6 +80,7 @@ pub struct PowerResidual {
 
 /// What was fitted of the pump law and the drives.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DriveCalibration {
     /// The fitted parameters: the pump law's, then each drive's efficiency.
     pub parameters: Vec<Parameter>,

@@ -19,6 +19,7 @@ use statrs::distribution::{ContinuousCDF, StudentsT};
 
 /// What of the cut is unknown, and so fitted.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case", tag = "fit")]
 pub enum CutUnknowns {
     /// η_tool unknown: fit `SE/η_tool` per layer, Pa.
@@ -131,6 +132,7 @@ pub enum CalibrationError {
 
 /// Which quantity a fitted parameter is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case", tag = "kind")]
 pub enum ParameterKind {
     /// Wall friction `μ·β`, dimensionless.
@@ -169,6 +171,7 @@ pub enum ParameterKind {
 
 /// A drive whose electrical power a log may record.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum DriveKind {
     /// The rotary: `η_gb·η_m` from electrical power to `T·ω`.
@@ -224,6 +227,7 @@ impl ParameterKind {
 
 /// One fitted parameter with its 95 % interval.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Parameter {
     /// What it is.
     pub kind: ParameterKind,
@@ -257,6 +261,7 @@ impl Parameter {
 
 /// One fitted sample: what was logged and what the fit predicts.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Residual {
     /// Index of the sample in the log.
     pub sample: usize,
@@ -278,6 +283,7 @@ pub struct Residual {
 
 /// The result of a calibration.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Calibration {
     /// The fitted parameters: `μ·β` first, then the cut's per layer (or η).
     pub parameters: Vec<Parameter>,
@@ -1053,6 +1059,7 @@ pub fn calibrate(
 
 /// A parameter's 95 % interval from a residual bootstrap.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BootstrapInterval {
     /// Which parameter.
     pub kind: ParameterKind,

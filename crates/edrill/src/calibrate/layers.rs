@@ -16,6 +16,7 @@ const PENALTY: f64 = 1.5;
 
 /// One layer: a stretch of the bore with its own specific energy.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Layer {
     /// Start of the layer along the bore, m (the smaller measured length).
     pub from: f64,
@@ -39,6 +40,7 @@ pub fn one_soil(layers: &[(f64, usize)]) -> Option<f64> {
 
 /// Layers found, in increasing measured length, and the boundaries between them.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ChangePoints {
     /// The layers, covering the samples' span.
     pub layers: Vec<Layer>,

@@ -15,6 +15,7 @@ use super::DriveLog;
 
 /// What the rig was doing at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum SampleKind {
     /// Turning and advancing into new ground: the tool cuts.
@@ -79,6 +80,7 @@ impl Default for Segmenter {
 
 /// The log's samples classified, with its strokes and rod connections.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Segmentation {
     /// One kind per sample.
     pub kinds: Vec<SampleKind>,
@@ -202,6 +204,7 @@ fn steady_runs(flow: &[f64], pressure: &[f64], how: &Segmenter) -> Vec<(usize, u
 
 /// A set point the rig cut at: the mean advance speed and rotary speed of its cutting samples.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct OperatingPoint {
     /// Mean advance speed (its magnitude), m/s.
     pub advance: f64,

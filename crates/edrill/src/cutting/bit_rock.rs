@@ -120,6 +120,7 @@ pub enum BitRockError {
 /// The law's parameters that belong to the tool's cutters rather than the soil (SI): everything
 /// but `ε` and `η`. `Default` is the stated defaults.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BitContact {
     /// `ζ`, axial over tangential cutting force, > 0.
     pub cutting_thrust_ratio: f64,
@@ -155,6 +156,7 @@ impl BitContact {
 
 /// The parameters of the law (SI). [`BitRockParams::from_paper`] fills the defaults.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BitRockParams {
     /// Intrinsic specific energy `ε`, Pa (J/m³); the paper's `SE`.
     pub intrinsic_specific_energy: f64,
@@ -173,6 +175,7 @@ impl BitRockParams {
 
 /// Loads on the tool face in one state of the law (SI; thrust is a push on the face, positive).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BitLoads {
     /// Depth of cut per revolution `d`, m.
     pub depth_of_cut: f64,
@@ -194,6 +197,7 @@ pub struct BitLoads {
 
 /// A bit–rock law for one tool face and soil, with validated parameters.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BitRock {
     params: BitRockParams,
     /// Cut width `b = a_o − a_i`, m.

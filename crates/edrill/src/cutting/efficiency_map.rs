@@ -21,6 +21,7 @@ const ETA_ONE_IN_FIT: f64 = 1.0 - 1e-6;
 
 /// One measured operating point.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct EfficiencyPoint {
     /// Advance speed, m/s (its magnitude is used).
     pub advance: f64,
@@ -70,6 +71,7 @@ pub enum MapError {
 
 /// How well the surface fits its points, in η.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FitReport {
     /// Number of measured points fitted.
     pub points: usize,
@@ -81,6 +83,7 @@ pub struct FitReport {
 
 /// η at one query point.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct MapValue {
     /// Tool efficiency η_tool from the surface, in (0, 1).
     pub efficiency: f64,

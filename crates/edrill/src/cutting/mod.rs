@@ -252,6 +252,7 @@ impl From<BitRockError> for CuttingError {
 
 /// How the cutting power `W_drill = SE·A·v/η` divides between the torque and the thrust.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case", tag = "law")]
 pub enum CuttingLaw {
     /// The paper's: the thrust on the face is a setting (its constant weight-on-bit test) and the
@@ -301,6 +302,7 @@ impl CuttingLaw {
 
 /// Loads at the tool for one cutting state.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ToolLoads {
     /// Thrust on the cutting face `P`, N (a push, positive).
     pub thrust: f64,

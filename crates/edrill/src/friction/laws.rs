@@ -52,6 +52,7 @@ pub enum LawError {
 
 /// How a regularised Coulomb law crosses zero speed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Band {
     /// `tanh(ω/ω_ε)`.
@@ -62,6 +63,7 @@ pub enum Band {
 
 /// A friction law. Speeds in rad/s, times in s, `viscous` in N·m·s/rad, `bristle_deflection` in rad.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "law", rename_all = "kebab-case")]
 pub enum FrictionLaw {
     /// Regularised Coulomb: `T_f = T_c·tanh(ω/ω_ε)` or `T_c·clamp(ω/ω_ε, −1, 1)`.

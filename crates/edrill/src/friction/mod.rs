@@ -38,6 +38,7 @@ pub mod laws;
 
 /// Which set of equations to integrate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Model {
     /// Johancsik's consistent soft-string model, 3-D.
@@ -81,6 +82,7 @@ pub struct TorqueDragInput {
 
 /// Loads at the rig end of the string.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RigLoads {
     /// Axial force at the rig, N (tension positive).
     pub axial_force: f64,
@@ -98,6 +100,7 @@ pub struct RigLoads {
 
 /// Loads at one station.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct StationLoad {
     /// Measured length from the rig, m.
     pub s_m: f64,

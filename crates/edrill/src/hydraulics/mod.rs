@@ -39,6 +39,7 @@ use std::f64::consts::PI;
 
 /// Rheological model of the drilling fluid (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Rheology {
     /// Plastic viscosity μ_p, Pa·s; yield point τ_y, Pa.
@@ -59,6 +60,7 @@ pub enum Rheology {
 
 /// A drilling fluid.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Fluid {
     /// kg/m³
     pub density: f64,
@@ -85,6 +87,7 @@ pub enum Conduit {
 
 /// Flow regime.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Regime {
     /// `Re ≤ 3470 − 1370n`: laminar closed-form loss.
@@ -97,6 +100,7 @@ pub enum Regime {
 
 /// Friction loss in one conduit.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FrictionLoss {
     /// Pressure loss per length, Pa/m.
     pub pressure_gradient: f64,
@@ -378,6 +382,7 @@ pub fn pump_power(flow: f64, pressure: f64, efficiency: f64) -> f64 {
 
 /// The circulation path (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Circuit {
     /// Bore of the rods, m.
     pub rods_inner_diameter: f64,
@@ -395,6 +400,7 @@ pub struct Circuit {
 
 /// How the pump pressure is found.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum PressureModel {
     /// The paper's law: `Δp = base + loss_per_metre·L` (Pa and Pa/m), independent of the flow.
@@ -415,6 +421,7 @@ pub enum PressureModel {
 
 /// Pump pressure and its parts, Pa (gauge).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CirculationPressure {
     /// At the pump: the sum of the parts.
     pub total: f64,
@@ -550,6 +557,7 @@ impl PressureModel {
 
 /// A mud pump's limits (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Pump {
     /// m³/s
     pub max_flow: f64,
@@ -563,6 +571,7 @@ pub struct Pump {
 
 /// Which pump limit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum PumpLimit {
     /// Flow above `max_flow`.

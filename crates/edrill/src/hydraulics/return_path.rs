@@ -40,6 +40,7 @@ use crate::units::GRAVITY;
 
 /// One return path: an annulus of a length.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ReturnPath {
     /// Hole diameter, m.
     pub hole_diameter: f64,
@@ -54,6 +55,7 @@ pub struct ReturnPath {
 
 /// The split of the flow.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Split {
     /// Flow toward the rig `Q₁`, m³/s.
     pub to_rig: f64,
@@ -214,6 +216,7 @@ pub(crate) fn pump_pressure_unchecked(
 
 /// The geometry of one phase's returns.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PhaseReturns {
     /// Pump flow, m³/s.
     pub flow: f64,

@@ -322,6 +322,7 @@ pub struct Job {
 
 /// How [`Job::simulate`] steps through the job.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Stepping {
     /// Long steps where nothing switches: a timed activity (constant power) in one step, a
@@ -345,6 +346,7 @@ pub const STROKE_FRACTION: f64 = 0.5;
 
 /// Power (W) or energy (J) of each consumer.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Consumers {
     /// The rotary's mechanical output.
     pub rotary: f64,
@@ -390,6 +392,7 @@ impl Consumers {
 
 /// The electrical input of the drives a rig's inverters log, W.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DriveInputs {
     /// The rotary drive's.
     pub rotary: f64,
@@ -401,6 +404,7 @@ pub struct DriveInputs {
 
 /// One step of the power profile; the power holds over `[t, t + dt)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ProfileStep {
     /// Start of the step, s.
     pub t: f64,
@@ -440,6 +444,7 @@ pub struct ProfileStep {
 
 /// Energy and power of one phase.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PhaseSummary {
     /// Index of the phase in the plan.
     pub phase: usize,
@@ -494,11 +499,41 @@ impl Serialize for Ending {
     }
 }
 
+#[cfg(feature = "schema")]
+impl schemars::JsonSchema for Ending {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Ending".into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let reason = generator.subschema_for::<Reason<'static>>();
+        schemars::json_schema!({
+            "description": "How the job ended: finished, or interrupted with its reason.",
+            "oneOf": [
+                {
+                    "type": "object",
+                    "properties": { "status": { "const": "finished" } },
+                    "required": ["status"],
+                    "additionalProperties": false
+                },
+                {
+                    "type": "object",
+                    "properties": { "status": { "const": "interrupted" }, "reason": reason },
+                    "required": ["status", "reason"],
+                    "additionalProperties": false
+                }
+            ]
+        })
+    }
+}
+
 /// An interruption with its sentence, for JSON.
 #[derive(Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 struct Reason<'a> {
     #[serde(flatten)]
     why: &'a Interruption,
+    /// The interruption in words.
     message: String,
 }
 
@@ -523,6 +558,7 @@ pub const OSCILLATING_SEVERITY: f64 = 0.5;
 
 /// The torsional behaviour of a job's dynamic strokes.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DynamicStrokes {
     /// Strokes the torsion model integrated.
     pub strokes: usize,

@@ -21,6 +21,7 @@ use crate::hydraulics::{Conduit, PressureModel};
 
 /// The holes around the tool of one drilling pass, m.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PassHoles {
     /// Hole between the tool and the rig: the pilot's own bit, else the pass before's hole, m.
     pub hole_to_rig: f64,

@@ -10,6 +10,7 @@ use serde::Serialize;
 
 /// The phases of a job (paper Table III).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum PhaseKind {
     /// Tracking into position and anchoring.
@@ -59,6 +60,7 @@ impl PhaseKind {
 
 /// One step of handling a rod.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum HandlingStep {
     /// The rotary unscrews a joint, the grippers holding the string.
@@ -75,6 +77,7 @@ pub enum HandlingStep {
 
 /// What the rig is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Activity {
     /// Travelling on the tracks (into position or away).
@@ -127,6 +130,7 @@ pub enum Transition {
 /// Why a job stopped before its end, with the figures behind it. Serialised to JSON as an
 /// object with a `kind`, a `message` (the sentence of [`std::fmt::Display`]) and the data.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Interruption {
     /// The rotary's envelope cannot give the torque the string needs.

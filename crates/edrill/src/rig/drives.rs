@@ -18,6 +18,7 @@
 
 /// Torque-speed envelope at the output (after the gearbox), SI.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RatedCurve {
     /// Torque (N·m) or force (N) available up to the base speed.
     pub rated_effort: f64,
@@ -93,6 +94,7 @@ pub enum DriveError {
 
 /// Which part of a curve limits the effort at a speed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum LimitKind {
     /// The rated torque or force (below the base speed).
@@ -163,6 +165,7 @@ impl RatedCurve {
 /// A curve tabulated as (speed, largest effort) pairs, linear in between, held at the first
 /// effort below the first speed, zero beyond the last speed.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TabulatedCurve {
     speeds: Vec<f64>,
     efforts: Vec<f64>,
@@ -261,6 +264,7 @@ impl TabulatedCurve {
 
 /// A motor's largest effort against speed.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum DriveCurve {
     /// Constant torque up to the base speed, constant power up to the maximum speed.
@@ -311,6 +315,7 @@ impl DriveCurve {
 
 /// A speed reducer.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Gearbox {
     /// Motor speed per output speed (rad/rad, or rad/m for a linear output).
     pub ratio: f64,
@@ -320,6 +325,7 @@ pub struct Gearbox {
 
 /// A motor, its gearbox and the motor-plus-inverter efficiency.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Drive {
     /// Curve at the motor shaft (N·m against rad/s).
     pub motor: DriveCurve,
@@ -331,6 +337,7 @@ pub struct Drive {
 
 /// A drive at one operating point.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DrivePoint {
     /// Output power `effort·speed`, W.
     pub output_power: f64,

@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, SymmetricEigen};
 
 /// How the string's inertia is shared among the nodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Lumping {
     /// Half an element's inertia at each end node, a whole one at inner nodes (O(1/n²)).
@@ -17,6 +18,7 @@ pub enum Lumping {
 
 /// n_d spring-dampers joining node 0 (the rotary end) to node n_d (the tool). SI.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Chain {
     /// Inertia of nodes 0..=n_d, kg·m² (node 0 is the string's share at the rotary; the drive's
     /// own inertia is added by the drive).

@@ -34,6 +34,7 @@ use super::chain::check_positive;
 
 /// A Bingham mud in the annulus around the string (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BinghamMud {
     /// Plastic viscosity μ_p, Pa·s.
     pub plastic_viscosity: f64,

@@ -33,6 +33,7 @@ pub struct QuasiStaticInput {
 
 /// The same quantities as a dynamic run, for one step.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct QuasiStaticStep {
     /// Natural frequencies of the chain fixed at the rotary, Hz, lowest first.
     pub natural_frequencies_hz: Vec<f64>,

@@ -276,6 +276,7 @@ pub struct TorsionInput {
 
 /// One output sample.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TorsionSample {
     /// Simulated time, s.
     pub time_s: f64,
@@ -305,6 +306,7 @@ pub struct TorsionSample {
 
 /// Energy integrals over the run, J.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Energies {
     /// Work of the rotary drive on node 0, `∫T·ω₀ dt`, J.
     pub rotary_drive: f64,
@@ -345,6 +347,7 @@ impl Energies {
 
 /// A finished run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TorsionRun {
     /// Natural frequencies fixed at the rotary, Hz, lowest first.
     pub natural_frequencies_hz: Vec<f64>,

@@ -26,6 +26,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 /// The least stable mode of the steady operating point.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Stability {
     /// Every eigenvalue has a negative real part.
     pub stable: bool,

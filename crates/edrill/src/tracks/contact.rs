@@ -26,6 +26,7 @@ use crate::units::GRAVITY;
 
 /// Contact patch of one track, m.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TrackContact {
     /// Track width b, m.
     pub width: f64,
@@ -156,6 +157,7 @@ fn shear_mobilisation_derivative(x: f64) -> f64 {
 
 /// Internal resistance of the running gear, `R_in = W·(f₀ + f₁·|v|)`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RunningGear {
     /// Speed-independent coefficient f₀ (dimensionless).
     pub static_coefficient: f64,

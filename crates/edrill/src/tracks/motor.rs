@@ -19,6 +19,7 @@
 
 /// Induction motor torque envelope and losses, SI.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct InductionMotor {
     /// Rated (continuous) power P_r, W.
     pub rated_power: f64,
@@ -193,6 +194,7 @@ impl Gearbox {
 /// Discrete PI speed controller with conditional-integration anti-windup, run at a fixed
 /// sample time; its output (motor torque, N·m) is held between samples.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SpeedController {
     /// Proportional gain, N·m/(rad/s) at the motor.
     pub proportional_gain: f64,

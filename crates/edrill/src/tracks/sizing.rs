@@ -23,6 +23,7 @@ use crate::units::GRAVITY;
 
 /// What limits the climb.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum SlopeLimit {
     /// The tracks saturate: the soil's shear strength.
@@ -33,6 +34,7 @@ pub enum SlopeLimit {
 
 /// Gradeability of a vehicle on a soil.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Gradeability {
     /// Steepest slope it can climb, rad (0 when it cannot even move on the flat).
     pub max_slope: f64,
@@ -56,6 +58,7 @@ fn grade_below_vertical(angle: f64) -> Option<f64> {
 
 /// How the drive settles on a slope.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum SteadyRegime {
     /// The controller holds the asked sprocket speed.
@@ -66,6 +69,7 @@ pub enum SteadyRegime {
 
 /// A steady straight run (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SteadyState {
     /// Whether the drive holds the asked speed or sits on its torque envelope.
     pub regime: SteadyRegime,
@@ -87,6 +91,7 @@ pub struct SteadyState {
 
 /// The outcome on a slope.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "outcome", rename_all = "kebab-case")]
 pub enum SlopeOutcome {
     /// It moves steadily.
@@ -299,6 +304,7 @@ pub fn top_speed(vehicle: &Vehicle, soil: &TerrainSoil) -> Result<f64, Simulatio
 
 /// Whether the installed motors suffice for Table II's 5 km/h and 30 %.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Assessment {
     /// Gradeability on the soil of the assessment.
     pub gradeability: Gradeability,
@@ -359,6 +365,7 @@ pub fn assess(vehicle: &Vehicle, soil: &TerrainSoil) -> Result<Assessment, Simul
 
 /// Traction energy and time of moving a distance along a slope and back.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Transit {
     /// Time, s.
     pub duration: f64,

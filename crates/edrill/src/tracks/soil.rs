@@ -13,6 +13,7 @@
 
 /// Bekker/Wong parameters of a soil, SI.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TerrainSoil {
     /// Short name of the soil.
     pub name: String,

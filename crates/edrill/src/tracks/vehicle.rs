@@ -50,6 +50,7 @@ use std::cell::Cell;
 
 /// A tracked vehicle, SI.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Vehicle {
     /// Name of the vehicle (for output and error messages).
     pub name: String,
@@ -232,6 +233,7 @@ impl Vehicle {
 
 /// What the driver asks for.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Command {
     /// Straight at a speed (m/s).
@@ -255,6 +257,7 @@ pub enum Command {
 
 /// A manoeuvre to simulate.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Manoeuvre {
     /// Name of the manoeuvre (for output and error messages).
     pub name: String,
@@ -425,6 +428,7 @@ impl Manoeuvre {
 
 /// Numerical options of the simulation.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SimulationOptions {
     /// Relative tolerance of the BDF integrator.
     pub relative_tolerance: f64,
@@ -450,6 +454,7 @@ impl Default for SimulationOptions {
 
 /// One sample of the time series (SI).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TrackSample {
     /// Time, s.
     pub time: f64,
@@ -491,6 +496,7 @@ pub struct TrackSample {
 
 /// Result of one manoeuvre.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Simulation {
     /// The manoeuvre simulated.
     pub manoeuvre: Manoeuvre,
