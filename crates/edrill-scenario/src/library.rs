@@ -682,6 +682,18 @@ mod tests {
         }
     }
 
+    /// A kept parameter of no uncertainty.
+    fn stored(name: &str, value: f64) -> StoredParameter {
+        StoredParameter {
+            name: name.into(),
+            unit: String::new(),
+            value,
+            standard_error: 0.0,
+            low_95: value,
+            high_95: value,
+        }
+    }
+
     fn temp(tag: &str) -> std::path::PathBuf {
         let d = tempfile::tempdir().unwrap().keep();
         d.join(format!("{tag}.sqlite"))
@@ -708,14 +720,6 @@ mod tests {
         // A Bingham circuit takes μ_p and τ_y as kept (exact); a rotary efficiency above the
         // scenario's gearbox's is refused at the calibration's name, since η_m would pass 1.
         let path = temp("mud");
-        let stored = |name: &str, value: f64| StoredParameter {
-            name: name.into(),
-            unit: String::new(),
-            value,
-            standard_error: 0.0,
-            low_95: value,
-            high_95: value,
-        };
         let mut kept = record("mud");
         kept.parameters = vec![
             stored("plastic_viscosity", 0.021),
@@ -761,14 +765,6 @@ mod tests {
         // (30·300 + 10·100)/400 = 25 kWh/m³, as `calibrate --write-scenario` writes it
         // (edrill::calibrate::one_soil); without the kept samples (a record of before): 20.
         let path = temp("layers");
-        let stored = |name: &str, value: f64| StoredParameter {
-            name: name.into(),
-            unit: String::new(),
-            value,
-            standard_error: 0.0,
-            low_95: value,
-            high_95: value,
-        };
         let mut kept = record("layers");
         kept.parameters = vec![
             stored("specific_energy[0]", 30.0 * 3.6e6),
