@@ -37,6 +37,38 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
+/// The dotted name of a `[table]` or `[[array]]` header line, its comment aside.
+fn header(line: &str) -> Option<String> {
+    let line = line.split('#').next().unwrap_or("").trim();
+    let name = line.trim_matches(|c| c == '[' || c == ']').trim();
+    (line.starts_with('[') && !name.is_empty()).then(|| name.to_string())
+}
+
+/// serde's and toml's words as an engineer reads them: "unknown key" with the closest known
+/// one, "a number" for `f64`.
+fn in_words(message: &str) -> String {
+    if let Some(rest) = message.strip_prefix("unknown field `") {
+        let (key, expected) = rest.split_once('`').unwrap_or((rest, ""));
+        let known: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+        let hint = edrill::units::closest(key, known.iter().copied())
+            .map_or(String::new(), |k| format!(" (did you mean `{k}`?)"));
+        return format!("unknown key `{key}`{expected}{hint}");
+    }
+    let mut words = message.to_string();
+    for (rust, plain) in [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected usize", "expected a whole number"),
+        ("expected u64", "expected a whole number"),
+        ("expected u32", "expected a whole number"),
+        ("expected i64", "expected a whole number"),
+        ("expected a boolean", "expected true or false"),
+    ] {
+        words = words.replace(rust, plain);
+    }
+    words
+}
+
 /// A scenario's text, to turn byte spans into lines.
 #[derive(Debug, Clone)]
 pub struct Source<'a> {
@@ -76,11 +108,7 @@ impl Source<'_> {
     /// The dotted name of the table whose body holds `offset` (the nearest `[header]` above).
     pub fn table_at(&self, offset: usize) -> Option<String> {
         let offset = offset.min(self.text.len());
-        self.text[..offset].lines().rev().find_map(|l| {
-            let l = l.trim();
-            l.starts_with('[')
-                .then(|| l.trim_matches(|c| c == '[' || c == ']').trim().to_string())
-        })
+        self.text[..offset].lines().rev().find_map(header)
     }
 
     /// A key or a table given twice, named with its table.
@@ -127,15 +155,20 @@ impl Source<'_> {
         if message.starts_with("duplicate key") {
             return self.duplicate(span, text_at);
         }
-        let table = if text_at.starts_with('[') {
-            Some(
-                text_at
-                    .trim_matches(|c| c == '[' || c == ']')
-                    .trim()
-                    .to_string(),
-            )
-        } else {
-            self.table_at(span.start)
+        // An unknown table's own header line names it under its parent table.
+        let line_start = self.text[..span.start.min(self.text.len())]
+            .rfind('\n')
+            .map_or(0, |i| i + 1);
+        let line = self.text[line_start..].lines().next().unwrap_or("");
+        let table = match header(line) {
+            Some(h)
+                if key
+                    .as_deref()
+                    .is_some_and(|k| h == k || h.ends_with(&format!(".{k}"))) =>
+            {
+                h.rsplit_once('.').map(|(parent, _)| parent.to_string())
+            }
+            _ => header(text_at).or_else(|| self.table_at(span.start)),
         };
         let field = match (table, key) {
             (Some(t), Some(k)) => format!("{t}.{k}"),
@@ -166,10 +199,21 @@ impl Source<'_> {
                 }
             }
         };
-        let message = if message.starts_with("unknown field") {
-            message.replacen("unknown field", "unknown key", 1)
-        } else {
-            message
+        let message = match message.strip_prefix("missing field `") {
+            Some(rest) => {
+                let key = rest.split('`').next().unwrap_or(rest);
+                let within = field.rsplit_once('.').map(|(t, _)| t);
+                match within {
+                    Some(t) => {
+                        format!("[{t}] needs `{key}` (`edrill example reference` shows one)")
+                    }
+                    None => format!(
+                        "the scenario needs `{key}`: a [{key}] section or a `{key} = …` key \
+                         (`edrill example reference` shows every section in use)"
+                    ),
+                }
+            }
+            None => in_words(&message),
         };
         self.error(span, &field, message)
     }

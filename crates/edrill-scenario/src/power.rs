@@ -208,6 +208,17 @@ pub(crate) fn soil(src: &Source, raw: Option<&Spanned<RawSoil>>) -> R<Soil> {
     let raw = raw.ok_or_else(missing)?;
     let r = raw.get_ref();
     let name = r.preset.as_ref().map_or("custom", |p| p.get_ref().as_str());
+    // A preset is a name from the library even where a specific energy overrides it.
+    let library = SoilLibrary::reference();
+    if let Some(p) = &r.preset {
+        library.get(p.get_ref()).map_err(|e| {
+            src.error(
+                p.span(),
+                "soil.preset",
+                with_suggestion(&e.to_string(), p.get_ref(), &library),
+            )
+        })?;
+    }
     if let Some(se) = &r.specific_energy {
         let value = src.quantity(
             se,
@@ -220,10 +231,42 @@ pub(crate) fn soil(src: &Source, raw: Option<&Spanned<RawSoil>>) -> R<Soil> {
             .map_err(|e| src.error(se.span(), "soil.specific_energy", e.to_string()));
     }
     let preset = r.preset.as_ref().ok_or_else(missing)?;
-    SoilLibrary::reference()
+    library
         .get(preset.get_ref())
         .cloned()
         .map_err(|e| src.error(preset.span(), "soil.preset", e.to_string()))
+}
+
+/// A refusal of an unknown preset, with the closest name.
+fn with_suggestion(message: &str, name: &str, library: &SoilLibrary) -> String {
+    match edrill::units::closest(name, library.names()) {
+        Some(near) => format!("{message} (did you mean {near:?}?)"),
+        None => message.to_string(),
+    }
+}
+
+/// The warning for a `[soil] preset` whose specific energy the section's own
+/// `specific_energy` overrides, when both are given.
+pub(crate) fn preset_overridden(
+    raw: Option<&Spanned<RawSoil>>,
+    soil: Option<&Soil>,
+) -> Option<String> {
+    let r = raw?.get_ref();
+    let (preset, soil) = (r.preset.as_ref()?, soil?);
+    r.specific_energy.as_ref()?;
+    let given = SoilLibrary::reference()
+        .get(preset.get_ref())
+        .ok()?
+        .specific_energy;
+    if (given - soil.specific_energy).abs() <= 1e-9 * given.abs() {
+        return None;
+    }
+    Some(format!(
+        "soil.preset = {:?} ({:.1} kWh/m3) is overridden by soil.specific_energy ({:.1} kWh/m3)",
+        preset.get_ref(),
+        given / 3.6e6,
+        soil.specific_energy / 3.6e6
+    ))
 }
 
 /// `[cutting]`: the paper's law (default) or the bit–rock law with its parameters (defaults of

@@ -488,6 +488,7 @@ pub(crate) struct RawCrossing {
 pub(crate) struct RawProductPipe {
     pub material: Spanned<String>,
     pub outer_diameter: Q,
+    #[serde(alias = "sdr")]
     pub dr: Option<Spanned<f64>>,
     pub modulus: Option<Q>,
     pub poisson: Option<Spanned<f64>>,

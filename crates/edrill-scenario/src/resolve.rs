@@ -94,6 +94,10 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
     let ctx = crate::crossing::Ctx::new(fluid_density, &rig.pressure);
     let crossing = crate::crossing::resolve(src, &raw, &bore, rods, &ctx, job.as_ref())?;
     let mut warnings = crossing.warnings.clone();
+    warnings.extend(crate::power::preset_overridden(
+        raw.soil.as_ref(),
+        soil.as_ref(),
+    ));
     warnings.extend(job.iter().flat_map(|j| j.warnings.iter().cloned()));
     for bend in bore.path.tight_bends(rods.min_bend_radius) {
         warnings.push(format!(

@@ -134,7 +134,76 @@ fn missing_field_names_the_table() {
     let e = refuse(&text);
     assert_eq!(e.field, "fluid.density");
     assert_eq!(e.line, line_of(&text, "[fluid]"));
-    assert!(e.message.contains("missing field `density`"), "{e}");
+    assert!(e.message.contains("[fluid] needs `density`"), "{e}");
+}
+
+#[test]
+fn contractor_words_are_taken_or_refused_in_words() {
+    let crossing = include_str!("../../../scenarios/crossing.toml");
+    let with = |from: &str, to: &str| {
+        assert!(crossing.contains(from), "{from}");
+        crossing.replacen(from, to, 1)
+    };
+    let parse = |text: &str| crate::parse_str("job.toml", text, None);
+    // Pitch in percent where an angle is asked (atan 0.21 = 11.86°, relative 1e-12).
+    let s = parse(&with("entry_angle = \"12 deg\"", "entry_angle = \"21 %\"")).unwrap();
+    let design = s.bore.design.unwrap().0;
+    assert!((design.entry_angle - 0.21f64.atan()).abs() < 1e-12 * 0.21f64.atan());
+    // `sdr`, as pipe catalogues write it, is `dr`.
+    let s = parse(&with("\ndr = 11", "\nsdr = 11")).unwrap();
+    assert!(s.crossing.pullback.is_some());
+    // A number as a string: the refusal speaks of a number, not of f64.
+    let e = parse(&with("\ndr = 11", "\ndr = \"11\"")).unwrap_err();
+    assert!(
+        e.message.contains("expected a number") && !e.message.contains("f64"),
+        "{e}"
+    );
+    // A misspelt unit, key or preset: the closest is named.
+    let e = parse(&with(
+        "\"0.6 m/min\", rotary_speed = \"80 rpm\"",
+        "\"0.6 m/min\", rotary_speed = \"80 rmp\"",
+    ))
+    .unwrap_err();
+    assert!(e.message.contains("did you mean \"rpm\""), "{e}");
+    let e = parse(&with("bend_radius = \"150 m\"", "bend_raduis = \"150 m\"")).unwrap_err();
+    assert_eq!(e.field, "bore.bend_raduis");
+    assert!(e.message.contains("did you mean `bend_radius`"), "{e}");
+    let e = parse(&with("preset = \"claystone\"", "preset = \"claystne\"")).unwrap_err();
+    assert_eq!(e.field, "soil.preset");
+    assert!(e.message.contains("did you mean \"claystone\""), "{e}");
+    // A preset that does not exist is refused even where a specific energy is given; one that
+    // does and is overridden is warned of (only where the values differ).
+    let e = parse(&with("preset = \"claystone\"", "preset = \"sandy-clay\"")).unwrap_err();
+    assert_eq!(e.field, "soil.preset");
+    let s = parse(&with(
+        "specific_energy = \"10 kWh/m3\"",
+        "specific_energy = \"13 kWh/m3\"",
+    ))
+    .unwrap();
+    assert!(
+        s.warnings
+            .iter()
+            .any(|w| w.contains("overridden by soil.specific_energy")),
+        "{:?}",
+        s.warnings
+    );
+    assert!(
+        parse(crossing)
+            .unwrap()
+            .warnings
+            .iter()
+            .all(|w| !w.contains("overridden"))
+    );
+    // An unknown table is named as written, not under the table above it.
+    let e = parse(&with("\n[crossing.pipe]", "\n[crossing.pipz]")).unwrap_err();
+    assert_eq!(e.field, "crossing.pipz");
+    assert!(e.message.contains("did you mean `pipe`"), "{e}");
+    // A missing section says what it is.
+    let at = crossing.find("[rods]").unwrap();
+    let end = at + crossing[at + 1..].find("\n[").unwrap() + 1;
+    let e = parse(&format!("{}{}", &crossing[..at], &crossing[end + 1..])).unwrap_err();
+    assert_eq!(e.field, "rods");
+    assert!(e.message.contains("a [rods] section"), "{e}");
 }
 
 #[test]

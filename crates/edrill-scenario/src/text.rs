@@ -50,6 +50,17 @@ pub enum Sign {
     Positive,
 }
 
+/// An angle given as a pitch in percent, as a locator shows it (`"21 %"`: atan(0.21)), rad;
+/// `None` for any other text or dimension.
+fn pitch_percent(text: &str, dimension: Dimension) -> Option<f64> {
+    if dimension != Dimension::ANGLE {
+        return None;
+    }
+    let number = text.trim().strip_suffix('%')?.trim();
+    let pitch: f64 = number.parse().ok().filter(|p: &f64| p.is_finite())?;
+    Some((pitch / 100.0).atan())
+}
+
 impl Source<'_> {
     /// A required quantity in SI.
     pub fn quantity(
@@ -60,9 +71,13 @@ impl Source<'_> {
         example: &str,
         sign: Sign,
     ) -> Result<f64, ScenarioError> {
-        let value = parse_as(&q.get_ref().0, dimension, example)
-            .map_err(|e| self.error(q.span(), field, e.to_string()))?;
-        self.check_sign(value, q.span(), field, sign, &q.get_ref().0)
+        let text = &q.get_ref().0;
+        let value = match pitch_percent(text, dimension) {
+            Some(angle) => angle,
+            None => parse_as(text, dimension, example)
+                .map_err(|e| self.error(q.span(), field, e.to_string()))?,
+        };
+        self.check_sign(value, q.span(), field, sign, text)
     }
 
     /// An optional quantity, `default` when absent.

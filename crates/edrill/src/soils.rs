@@ -99,6 +99,11 @@ pub struct SoilLibrary {
 }
 
 impl SoilLibrary {
+    /// The presets' names.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.soils.iter().map(|s| s.name.as_str())
+    }
+
     /// The built-in soils.
     pub fn reference() -> Self {
         Self {

@@ -312,12 +312,14 @@ pub enum UnitError {
     #[error("{0:?} is not a finite number")]
     NotFinite(String),
     /// A unit symbol is not in the table.
-    #[error("unknown unit {symbol:?} in {text:?}")]
+    #[error("unknown unit {symbol:?} in {text:?}{}", suggestion.map_or(String::new(), |s| format!(" (did you mean {s:?}?)")))]
     UnknownUnit {
         /// The unknown symbol.
         symbol: String,
         /// The whole text parsed.
         text: String,
+        /// The closest known symbol, if one is close.
+        suggestion: Option<&'static str>,
     },
     /// The unit expression has more than one `/` (the text).
     #[error("more than one '/' in {0:?}")]
@@ -406,6 +408,7 @@ fn parse_unit(unit: &str, text: &str) -> Result<(f64, Dimension), UnitError> {
                 UnitError::UnknownUnit {
                     symbol: token.to_string(),
                     text: text.to_string(),
+                    suggestion: closest(symbol, UNITS.iter().map(|u| u.0)),
                 }
             })?;
             let p = power * sign;
@@ -430,6 +433,24 @@ fn split_power(token: &str) -> (&str, i8) {
         Ok(p) if !suffix.is_empty() && !body.is_empty() => (body, p),
         _ => (token.trim_end_matches('^'), 1),
     }
+}
+
+/// The candidate closest to a misspelt `word`, for a refusal's "did you mean": the most
+/// similar by the normalised Damerau–Levenshtein distance (strsim; a swap of two letters is one
+/// edit), at 0.6 or more, case aside.
+pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let word = word.to_lowercase();
+    candidates
+        .into_iter()
+        .map(|c| {
+            (
+                strsim::normalized_damerau_levenshtein(&word, &c.to_lowercase()),
+                c,
+            )
+        })
+        .filter(|(score, _)| *score >= 0.6)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| c)
 }
 
 /// rpm to rad/s.
@@ -517,6 +538,21 @@ mod tests {
         );
         let e = parse_as("100 Ah", Dimension::VOLTAGE, "3.2 V").unwrap_err();
         assert!(e.to_string().contains("a charge"), "{e}");
+    }
+
+    #[test]
+    fn a_misspelt_unit_or_name_gets_the_closest() {
+        let e = parse_quantity("80 rmp").unwrap_err().to_string();
+        assert!(e.contains("did you mean \"rpm\""), "{e}");
+        assert_eq!(
+            closest("claystne", ["claystone", "clay"]),
+            Some("claystone")
+        );
+        assert_eq!(
+            closest("bend_raduis", ["bend_radius", "depth"]),
+            Some("bend_radius")
+        );
+        assert_eq!(closest("xyz", ["claystone", "depth"]), None);
     }
 
     #[test]
