@@ -105,7 +105,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     writeln!(
         out,
-        "{} — rod-by-rod plan ({:.2} m rods, tightest bend {:.1} m)",
+        "{} — rod-by-rod plan ({:.2} m rods; the rods bend down to a {:.1} m radius)",
         s.name, input.rod_length, input.min_bend_radius
     )?;
     writeln!(
