@@ -4,19 +4,9 @@
 
 use edrill_study::{Error, Quiet, Study, WarningKind};
 
-const EXAMPLES: [&str; 7] = [
-    "reference",
-    "crossing",
-    "pilot",
-    "sections-3d",
-    "survey",
-    "reaming-200m",
-    "blockage",
-];
-
 #[test]
 fn every_quick_command_answers_on_every_example_with_finite_json() {
-    for name in EXAMPLES {
+    for name in edrill_scenario::EXAMPLES.iter().map(|e| e.name) {
         let study = Study::example(name).unwrap();
         let mut outcomes: Vec<(&str, Result<serde_json::Value, Error>)> = vec![
             ("torque-drag", study.torque_drag().map(|r| json(&r))),
