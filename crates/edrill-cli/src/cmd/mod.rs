@@ -55,6 +55,13 @@ fn warn(study: &Study) {
     }
 }
 
+/// Prints a job's frac-out warnings on stderr (the scenario's were printed when it loaded).
+pub fn warn_frac_out(report: &edrill_study::job::JobReport) {
+    for w in (report.warnings.iter()).filter(|w| w.kind == edrill_study::WarningKind::FracOut) {
+        eprintln!("warning: {w}");
+    }
+}
+
 /// The study of the scenario in `file`, or of the embedded default job; warnings go to stderr.
 pub fn study(file: Option<&Path>) -> Result<Study> {
     let study = match file {

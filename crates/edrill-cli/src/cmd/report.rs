@@ -998,10 +998,8 @@ fn add_section(
 pub fn run(args: &Args) -> Result<()> {
     let study = super::study(args.file.as_deref())?;
     let s = study.scenario();
-    for w in study.frac_out_warnings() {
-        eprintln!("warning: {w}");
-    }
     let ran = study.run(&mut super::Bar::new(args.quiet, "job"))?;
+    super::warn_frac_out(&ran.report);
     let (job, r, report) = (&ran.job, &ran.result, &ran.report);
     let mut warnings: Vec<String> = report.warnings.iter().map(|w| w.to_string()).collect();
     let mut figures = Figures {

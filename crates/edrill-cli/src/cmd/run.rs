@@ -30,10 +30,8 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
     let study = super::study(args.file.as_deref())?;
-    for w in study.frac_out_warnings() {
-        eprintln!("warning: {w}");
-    }
     let ran = study.run(&mut super::Bar::new(args.quiet, "job"))?;
+    super::warn_frac_out(&ran.report);
     let (s, r, report) = (study.scenario(), &ran.result, &ran.report);
     if let Some(dir) = &args.out {
         write_outputs(dir, &ran, args.png)?;
