@@ -101,7 +101,7 @@ fn parquet_rows_are_the_jobs_figures_and_the_shards_make_up_the_whole_run() {
     // (1e-12 relative: the same computation).
     let sweep = edrill_scenario::sweep::load(Path::new(&spec)).unwrap();
     let (durations, energies) = (f64s(&all, "duration_h"), f64s(&all, "energy_kwh"));
-    let (lowest, reaming) = (f64s(&all, "lowest_soc"), f64s(&all, "reaming_kwh"));
+    let (lowest, reaming) = (f64s(&all, "lowest_soc_pct"), f64s(&all, "reaming_kwh"));
     let status = strings(&all, "status");
     for (k, case) in sweep.cases.iter().enumerate() {
         let s = sweep.scenario(case).unwrap();
@@ -112,7 +112,10 @@ fn parquet_rows_are_the_jobs_figures_and_the_shards_make_up_the_whole_run() {
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
         assert!(close(durations[k].unwrap(), f.duration / 3600.0));
         assert!(close(energies[k].unwrap(), f.energy / 3.6e6));
-        assert!(close(lowest[k].unwrap(), f.lowest_state_of_charge.unwrap()));
+        assert!(close(
+            lowest[k].unwrap(),
+            100.0 * f.lowest_state_of_charge.unwrap()
+        ));
         assert!(close(reaming[k].unwrap(), f.energy_by_phase[3] / 3.6e6));
         assert_eq!(
             status[k].as_deref(),
@@ -324,7 +327,7 @@ fn the_optimiser_finds_the_fastest_feasible_ream_that_bisection_finds() {
     let spec = dir.join("opt.toml");
     std::fs::write(
         &spec,
-        "scenario = \"reference\"\nmax_evaluations = 80\n[[variable]]\npath = \"job.reaming[0].advance\"\nunit = \"m/min\"\nmin = 0.1\nmax = 1.2\n",
+        "scenario = \"reference\"\nmax_evaluations = 80\nmargin = 0\n[[variable]]\npath = \"job.reaming[0].advance\"\nunit = \"m/min\"\nmin = 0.1\nmax = 1.2\n",
     )
     .unwrap();
     let r = common::json(&["optimize", spec.to_str().unwrap(), "--json", "--quiet"]);
@@ -338,6 +341,49 @@ fn the_optimiser_finds_the_fastest_feasible_ream_that_bisection_finds() {
     assert!(r["optimum"]["limit_use"]["rotary"].as_f64().unwrap() <= 1.0);
     assert!(r["improvement_percent"].as_f64().unwrap() > 0.0);
     assert_eq!(r["optimum"]["binding_limit"], "rotary");
+    assert!(r["evaluations"].as_u64().unwrap() <= 80);
+}
+
+#[test]
+fn the_optimiser_keeps_its_margin_spends_its_budget_and_flags_a_variable_at_its_bound() {
+    let dir = folder("optimize-margin");
+    let spec = dir.join("opt.toml");
+    let run = |text: &str| {
+        std::fs::write(&spec, text).unwrap();
+        common::json(&["optimize", spec.to_str().unwrap(), "--json", "--quiet"])
+    };
+    // A 20 % margin: the fastest ream leaves a fifth of every limit free (exactly: no job
+    // beyond 80 % of a limit is feasible), and the search spends no more than its 40 jobs.
+    let r = run(
+        "scenario = \"reference\"\nmax_evaluations = 40\nmargin = \"20 %\"\n[[variable]]\npath = \"job.reaming[*].advance\"\nunit = \"m/min\"\nmin = 0.1\nmax = 1.2\n",
+    );
+    let most = ["rotary", "mast", "pump"]
+        .map(|k| r["optimum"]["limit_use"][k].as_f64().unwrap())
+        .into_iter()
+        .fold(0.0, f64::max);
+    assert!(most <= 0.8 && most > 0.7, "{most}");
+    assert_eq!(
+        (r["evaluations"].as_u64(), r["max_evaluations"].as_u64()),
+        (Some(40), Some(40))
+    );
+    assert_eq!(r["margin_percent"].as_f64(), Some(20.0));
+    assert!(
+        r["variables"][0]["at_bound"].is_null(),
+        "{}",
+        r["variables"]
+    );
+    // Bounded at 0.4 m/min, below what the rotary allows: the optimum is the bound, flagged.
+    let r = run(
+        "scenario = \"reference\"\n[[variable]]\npath = \"job.reaming[0].advance\"\nunit = \"m/min\"\nmin = 0.1\nmax = 0.4\n",
+    );
+    assert_eq!(r["variables"][0]["at_bound"], "max", "{}", r["variables"]);
+    assert_eq!(r["variables"][0]["unit"], "m/min");
+    let text = edrill(&["optimize", spec.to_str().unwrap(), "--quiet"]).stdout;
+    let text = String::from_utf8(text).unwrap();
+    assert!(
+        text.contains("job.reaming[0].advance is at its max bound (0.4000 m/min)"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -53,6 +53,25 @@ pub const EXAMPLES: &[Example] = &[
     },
 ];
 
+/// The embedded study files: a sweep and an optimisation over the reference job.
+pub const STUDY_EXAMPLES: &[Example] = &[
+    Example {
+        name: "sweep",
+        summary: "sweep file: the reference job over uncertain soil and friction, 200 cases",
+        text: include_str!("../../../scenarios/sweep.toml"),
+    },
+    Example {
+        name: "optimize",
+        summary: "optimisation file: the ream's advance and speed that make the job shortest",
+        text: include_str!("../../../scenarios/optimize.toml"),
+    },
+];
+
+/// The study file called `name` ([`STUDY_EXAMPLES`]).
+pub fn study_example(name: &str) -> Option<&'static Example> {
+    STUDY_EXAMPLES.iter().find(|e| e.name == name)
+}
+
 /// The example called `name`.
 pub fn example(name: &str) -> Option<&'static Example> {
     EXAMPLES.iter().find(|e| e.name == name)

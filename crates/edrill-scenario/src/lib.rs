@@ -48,7 +48,7 @@ pub mod tracks;
 pub use battery::BatterySpec;
 pub use convert::ModelInputError;
 pub use error::{ScenarioError, Source};
-pub use examples::{DEFAULT_EXAMPLE, EXAMPLES, Example, example};
+pub use examples::{DEFAULT_EXAMPLE, EXAMPLES, Example, STUDY_EXAMPLES, example, study_example};
 pub(crate) use scenario::read_text;
 pub use scenario::{Bore, Motion, OperatingPoint, Project, Scenario, load, parse_str};
 pub use text::{Q, QuantityText, Sign};

@@ -5,7 +5,8 @@
 //! scenario = "reference"
 //! objective = "duration"            # duration (default) | energy | cost
 //! # cost = { per_hour = 180, per_kwh = 0.3 }   # for objective = "cost", in any one currency
-//! max_evaluations = 200             # default 200
+//! max_evaluations = 200             # jobs run in all, the start included; default 200
+//! margin = "10 %"                   # of every drive's and the pump's limit kept free; default 10 %
 //!
 //! [[variable]]
 //! path = "job.reaming[0].advance"
@@ -17,7 +18,7 @@
 //! The variables are a sweep's parameters, uniform between their bounds
 //! ([`crate::sweep::Sweep`]); each point the optimiser evaluates is a case of it, validated like
 //! a scenario. The start is the base's own value of each variable (or `start`), which must lie
-//! within its bounds.
+//! within its bounds. A path may set every pass at once (`job.reaming[*].advance`).
 
 use crate::error::{ScenarioError, Source};
 use crate::sweep::{self, Levels, Parameter, Sweep, segments};
@@ -34,6 +35,7 @@ struct RawOptimization {
     objective: Option<Spanned<String>>,
     cost: Option<Spanned<RawCost>>,
     max_evaluations: Option<Spanned<i64>>,
+    margin: Option<Spanned<Value>>,
     #[serde(default, rename = "variable")]
     variables: Vec<Spanned<RawVariable>>,
 }
@@ -100,13 +102,20 @@ pub struct Optimization {
     pub problem: Sweep,
     /// What to minimise.
     pub objective: Objective,
-    /// The most points to evaluate (Nelder–Mead iterations).
+    /// The most jobs to run, the start's included.
     pub max_evaluations: usize,
+    /// The share of each limit (rotary, mast, pump) a feasible job leaves free, in [0, 1).
+    pub margin: f64,
     /// The start in the unit cube: the base's own settings.
     pub start: Vec<f64>,
+    /// Each variable's `(min, max)`, in its unit.
+    pub bounds: Vec<(f64, f64)>,
 }
 
 type R<T> = Result<T, ScenarioError>;
+
+/// The share of each limit an optimum leaves free unless the file says otherwise.
+pub const DEFAULT_MARGIN: f64 = 0.1;
 
 /// Read and validate an optimisation file.
 pub fn load(path: &Path) -> R<Optimization> {
@@ -114,19 +123,28 @@ pub fn load(path: &Path) -> R<Optimization> {
     parse(&name, &text, path.parent())
 }
 
-/// The value at `path` in `table`, if there is one.
+/// The value at `path` in `table`, if there is one (through `[*]`, the one every element has).
 fn get<'a>(table: &'a toml::Table, path: &[sweep::Segment]) -> Option<&'a Value> {
-    let mut here: Option<&Value> = None;
-    for s in path {
-        here = match (s, here) {
-            (sweep::Segment::Key(k), None) => table.get(k),
-            (sweep::Segment::Key(k), Some(Value::Table(t))) => t.get(k),
-            (sweep::Segment::Index(i), Some(Value::Array(a))) => a.get(*i),
-            _ => None,
+    fn at<'a>(here: &'a Value, path: &[sweep::Segment]) -> Option<&'a Value> {
+        let Some((first, rest)) = path.split_first() else {
+            return Some(here);
         };
-        here?;
+        match (first, here) {
+            (sweep::Segment::Key(k), Value::Table(t)) => at(t.get(k)?, rest),
+            (sweep::Segment::Index(i), Value::Array(a)) => at(a.get(*i)?, rest),
+            (sweep::Segment::Each, Value::Array(a)) => {
+                let all: Option<Vec<&Value>> = a.iter().map(|v| at(v, rest)).collect();
+                let all = all?;
+                let first = *all.first()?;
+                all.iter().all(|v| *v == first).then_some(first)
+            }
+            _ => None,
+        }
     }
-    here
+    let (sweep::Segment::Key(k), rest) = path.split_first()? else {
+        return None;
+    };
+    at(table.get(k)?, rest)
 }
 
 /// Validate an optimisation's text; `base_dir` resolves the base scenario's file.
@@ -177,6 +195,27 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Optimization>
             .filter(|n| (1..=100_000).contains(n))
             .ok_or_else(|| src.error(m.span(), "max_evaluations", "expected 1 to 100000"))?,
     };
+    let margin = match &raw.margin {
+        None => DEFAULT_MARGIN,
+        Some(m) => {
+            let x = match m.get_ref() {
+                Value::Float(x) => Some(*x),
+                Value::Integer(i) => Some(*i as f64),
+                Value::String(s) => (s.trim().strip_suffix('%'))
+                    .and_then(|n| n.trim().parse::<f64>().ok())
+                    .map(|p| p / 100.0),
+                _ => None,
+            };
+            x.filter(|x| (0.0..1.0).contains(x)).ok_or_else(|| {
+                src.error(
+                    m.span(),
+                    "margin",
+                    "expected a share of each limit kept free: a number in [0, 1) or a \
+                     percentage such as \"10 %\"",
+                )
+            })?
+        }
+    };
     let (base_name, base, base_dir) =
         sweep::base_scenario(&src, &raw.scenario, base_dir, "the optimiser")?;
     if raw.variables.is_empty() {
@@ -186,7 +225,7 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Optimization>
             "no [[variable]]: name at least one setting",
         ));
     }
-    let (mut parameters, mut start) = (Vec::new(), Vec::new());
+    let (mut parameters, mut start, mut bounds) = (Vec::new(), Vec::new(), Vec::new());
     for v in &raw.variables {
         let v = v.get_ref();
         let path = v.path.get_ref().clone();
@@ -227,7 +266,7 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Optimization>
                 v.path.span(),
                 "variable.start",
                 format!(
-                    "the base scenario has no value of `{path}` in {}: give `start`",
+                    "the base scenario has no one value of `{path}` in {}: give `start`",
                     unit.as_deref().unwrap_or("plain numbers")
                 ),
             ));
@@ -240,6 +279,7 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Optimization>
             ));
         }
         start.push((x0 - min) / (max - min));
+        bounds.push((min, max));
         parameters.push(Parameter {
             path,
             unit,
@@ -262,7 +302,9 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Optimization>
         problem,
         objective,
         max_evaluations,
+        margin,
         start,
+        bounds,
     })
 }
 
@@ -299,6 +341,39 @@ mod tests {
             .of(7200.0, 3.6e8),
             250.0
         );
+    }
+
+    #[test]
+    fn a_margin_is_a_share_or_a_percentage_and_every_pass_can_be_one_variable() {
+        let with = |extra: &str| {
+            parse(
+                "opt.toml",
+                &format!(
+                    "scenario = \"reference\"\n{extra}[[variable]]\npath = \"job.reaming[*].advance\"\nunit = \"m/min\"\nmin = 0.1\nmax = 0.6\n"
+                ),
+                None,
+            )
+            .unwrap()
+        };
+        assert_eq!(with("").margin, DEFAULT_MARGIN);
+        assert_eq!(with("margin = 0.05\n").margin, 0.05);
+        assert!((with("margin = \"15 %\"\n").margin - 0.15).abs() < 1e-15);
+        // The reference's one ream advances at 0.35 m/min: the start is its value (1e-12).
+        let o = with("");
+        assert!((o.start[0] - 0.5).abs() < 1e-12, "{:?}", o.start);
+        let s = o.problem.scenario(&o.problem.case_at(1, &[1.0])).unwrap();
+        let reams: Vec<f64> = (s.job().unwrap().phases.iter())
+            .filter_map(|p| match p {
+                edrill::mission::Phase::Drilling(pass)
+                    if pass.kind == edrill::mission::state::PhaseKind::Reaming =>
+                {
+                    Some(pass.advance)
+                }
+                _ => None,
+            })
+            .collect();
+        // 0.6 m/min = 0.01 m/s (1e-12).
+        assert!(!reams.is_empty() && reams.iter().all(|a| (a - 0.01).abs() < 1e-12));
     }
 
     #[test]
@@ -340,6 +415,14 @@ mod tests {
                 "max_evaluations",
             ),
             ("scenario = \"reference\"\n", 1, "variable"),
+            ("scenario = \"reference\"\nmargin = 1\n", 2, "margin"),
+            ("scenario = \"reference\"\nmargin = \"-5 %\"\n", 2, "margin"),
+            ("scenario = \"reference\"\nmargin = \"10\"\n", 2, "margin"),
+            (
+                "scenario = \"reference\"\n[[variable]]\npath = \"job.pilot[*].advance\"\nunit = \"m/min\"\nmin = 0.1\nmax = 1\n",
+                3,
+                "variable.start",
+            ),
         ] {
             let e = refused(text);
             assert_eq!((e.line, e.field.as_str()), (line, field), "{text}\n{e}");

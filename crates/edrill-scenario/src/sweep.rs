@@ -24,7 +24,8 @@
 //! takes every combination of values and ranges (the first parameter varying slowest); random
 //! sampling and the Latin hypercube sample the distributions and pick among the values
 //! uniformly. A case sets each path in the base scenario's TOML (creating a missing table, never
-//! a missing array element) and is validated like a scenario file; a refusal names the sweep
+//! a missing array element; `[*]` sets every element of an array, e.g. `job.reaming[*].advance`
+//! sets the advance of every ream) and is validated like a scenario file; a refusal names the sweep
 //! file's line of the parameter at fault, the case and its values.
 
 use crate::error::{ScenarioError, Source};
@@ -158,6 +159,8 @@ type R<T> = Result<T, ScenarioError>;
 pub(crate) enum Segment {
     Key(String),
     Index(usize),
+    /// `[*]`: every element of an array.
+    Each,
 }
 
 /// `job.reaming[0].advance` into its segments; `None` if it is not such a path.
@@ -173,7 +176,10 @@ pub(crate) fn segments(path: &str) -> Option<Vec<Segment>> {
         out.push(Segment::Key(key.to_string()));
         while !rest.is_empty() {
             let (index, after) = rest.strip_prefix('[')?.split_once(']')?;
-            out.push(Segment::Index(index.parse().ok()?));
+            out.push(match index {
+                "*" => Segment::Each,
+                _ => Segment::Index(index.parse().ok()?),
+            });
             rest = after;
         }
     }
@@ -215,8 +221,17 @@ fn set_in(here: &mut Value, path: &[Segment], value: Value, at: String) -> Resul
             })?;
             set_in(slot, rest, value, format!("{at}[{i}]"))
         }
+        (Segment::Each, Value::Array(a)) => {
+            if a.is_empty() {
+                return Err(format!(
+                    "`{at}` has no element in the base scenario: [*] sets none"
+                ));
+            }
+            (a.iter_mut().enumerate())
+                .try_for_each(|(i, slot)| set_in(slot, rest, value.clone(), format!("{at}[{i}]")))
+        }
         (Segment::Key(_), _) => Err(format!("`{at}` is not a table")),
-        (Segment::Index(_), _) => Err(format!("`{at}` is not an array")),
+        (Segment::Index(_) | Segment::Each, _) => Err(format!("`{at}` is not an array")),
     }
 }
 

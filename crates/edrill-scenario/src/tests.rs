@@ -41,6 +41,16 @@ fn every_example_parses() {
 }
 
 #[test]
+fn every_study_example_parses_on_its_embedded_base() {
+    let sweep = crate::sweep::parse("sweep", study_example("sweep").unwrap().text, None).unwrap();
+    assert_eq!(sweep.cases.len(), 200);
+    let o =
+        crate::optimize::parse("optimize", study_example("optimize").unwrap().text, None).unwrap();
+    assert_eq!((o.max_evaluations, o.problem.parameters.len()), (120, 2));
+    assert_eq!(STUDY_EXAMPLES.len(), 2);
+}
+
+#[test]
 fn reference_job_converts_to_si() {
     let s = parse_str("reference", REFERENCE, None).unwrap();
     assert_eq!(s.string.rods().outer_diameter, 0.073);

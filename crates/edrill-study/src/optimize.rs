@@ -1,7 +1,9 @@
 //! `optimize`: the settings (numeric scenario paths between bounds) that minimise the job's
-//! duration, energy or cost while the job stays feasible ([`JobFigures::feasible`]); argmin's
-//! Nelder–Mead from the scenario's own settings ([`edrill::explore::minimize`]), with the
-//! smallest pack and charger at the optimum.
+//! duration, energy or cost while the job stays feasible ([`JobFigures::feasible`], with the
+//! file's margin on every limit); argmin's Nelder–Mead from the scenario's own settings
+//! ([`edrill::explore::minimize`]), within the file's budget of jobs, with the smallest pack and
+//! charger at the optimum. A variable that ends at one of its bounds is flagged: there the bound,
+//! not a limit of the rig, stopped the search.
 
 use crate::{Error, Progress, Result};
 use edrill::battery::charging::plan;
@@ -30,6 +32,30 @@ pub struct OptimizePoint {
     pub binding_limit: &'static str,
 }
 
+/// One variable of the search.
+#[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct VariableReport {
+    /// Its scenario path.
+    pub path: String,
+    /// The unit of its numbers (none: plain numbers).
+    pub unit: Option<String>,
+    /// Its lower bound.
+    pub min: f64,
+    /// Its upper bound.
+    pub max: f64,
+    /// The scenario's own value.
+    pub start: f64,
+    /// Its value at the optimum.
+    pub optimum: f64,
+    /// `"min"` or `"max"` where the optimum lies at that bound (within 1 % of the range): the
+    /// bound stopped the search there, and widening it may do better.
+    pub at_bound: Option<&'static str>,
+}
+
+/// Within this share of a variable's range of a bound, the optimum is at that bound.
+pub const AT_BOUND: f64 = 0.01;
+
 /// What `edrill optimize --json` prints.
 #[derive(Debug, Clone, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
@@ -42,8 +68,14 @@ pub struct OptimizeReport {
     pub objective: &'static str,
     /// Its unit.
     pub unit: &'static str,
-    /// Points evaluated.
+    /// Jobs the search ran (the file's `max_evaluations` at most).
     pub evaluations: usize,
+    /// The file's budget of jobs.
+    pub max_evaluations: usize,
+    /// The share of every drive's and the pump's limit a feasible job leaves free, %.
+    pub margin_percent: f64,
+    /// Each variable: bounds, start, optimum and whether the optimum sits at a bound.
+    pub variables: Vec<VariableReport>,
     /// The scenario's own settings.
     pub start: OptimizePoint,
     /// The best feasible point.
@@ -112,17 +144,24 @@ pub fn optimize(
         settings: start_settings,
         ..
     } = evaluate(o, 0, &o.start)?;
-    if !start_figures.feasible() {
-        return Err(Error::invalid(
-            format!(
-                "{label}: the scenario's own settings are not feasible ({})",
-                start_figures
-                    .reason_message
-                    .as_deref()
-                    .unwrap_or("a limit is exceeded")
+    if !start_figures.feasible(o.margin) {
+        let u = &start_figures.limit_use;
+        let why = match &start_figures.reason_message {
+            Some(m) => m.clone(),
+            None => format!(
+                "it uses {:.0} % of the rotary's limit, {:.0} % of the mast's and {:.0} % of the \
+                 pump's, where the margin of {:.0} % allows {:.0} %",
+                100.0 * u.rotary,
+                100.0 * u.mast,
+                100.0 * u.pump,
+                100.0 * o.margin,
+                100.0 * (1.0 - o.margin)
             ),
-            "the search starts from a job that finishes; give each variable a `start` where it \
-             does",
+        };
+        return Err(Error::invalid(
+            format!("{label}: the scenario's own settings are not feasible: {why}"),
+            "the search starts from a job that finishes within the margin; give each variable a \
+             `start` where it does, or a smaller `margin`",
         ));
     }
     let count = Counter::new(0usize);
@@ -137,7 +176,7 @@ pub fn optimize(
                 .figures;
             Ok(Evaluation {
                 objective: o.objective.of(f.duration, f.energy),
-                feasible: f.feasible(),
+                feasible: f.feasible(o.margin),
             })
         },
         &o.start,
@@ -160,6 +199,26 @@ pub fn optimize(
         f64::INFINITY,
     )?;
     let (objective, unit) = o.objective.label();
+    let variables = (o.problem.parameters.iter().enumerate())
+        .map(|(k, p)| {
+            let ((min, max), u) = (o.bounds[k], optimum.point[k]);
+            VariableReport {
+                path: p.path.clone(),
+                unit: p.unit.clone(),
+                min,
+                max,
+                start: start_settings[k].1,
+                optimum: settings[k].1,
+                at_bound: if u <= AT_BOUND {
+                    Some("min")
+                } else if u >= 1.0 - AT_BOUND {
+                    Some("max")
+                } else {
+                    None
+                },
+            }
+        })
+        .collect();
     let start = point(o, &start_figures, start_settings);
     let optimum_point = point(o, &best, settings);
     Ok(OptimizeReport {
@@ -168,6 +227,9 @@ pub fn optimize(
         objective,
         unit,
         evaluations: optimum.evaluations,
+        max_evaluations: o.max_evaluations,
+        margin_percent: 100.0 * o.margin,
+        variables,
         improvement_percent: 100.0 * (start.objective - optimum_point.objective)
             / start.objective.abs().max(f64::MIN_POSITIVE),
         start,

@@ -81,11 +81,15 @@ pub fn results() -> Vec<(&'static str, &'static str, Getter)> {
         ("energy_kwh", "kWh", |f| Some(f.energy / 3.6e6)),
         ("mean_power_kw", "kW", |f| Some(f.mean_power / 1e3)),
         ("peak_power_kw", "kW", |f| Some(f.peak_power / 1e3)),
-        ("lowest_soc", "1", |f| f.lowest_state_of_charge),
-        ("final_soc", "1", |f| f.final_state_of_charge),
-        ("rotary_use", "1", |f| Some(f.limit_use.rotary)),
-        ("mast_use", "1", |f| Some(f.limit_use.mast)),
-        ("pump_use", "1", |f| Some(f.limit_use.pump)),
+        ("lowest_soc_pct", "%", |f| {
+            f.lowest_state_of_charge.map(|x| 100.0 * x)
+        }),
+        ("final_soc_pct", "%", |f| {
+            f.final_state_of_charge.map(|x| 100.0 * x)
+        }),
+        ("rotary_use_pct", "%", |f| Some(100.0 * f.limit_use.rotary)),
+        ("mast_use_pct", "%", |f| Some(100.0 * f.limit_use.mast)),
+        ("pump_use_pct", "%", |f| Some(100.0 * f.limit_use.pump)),
     ]
 }
 
@@ -205,7 +209,7 @@ pub fn table(sweep: &Sweep, rows: &[SweepRow]) -> Vec<Column> {
     out
 }
 
-/// One result's distribution over the cases.
+/// One result's distribution over the finished jobs.
 #[derive(Debug, Clone, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Distribution {
@@ -213,7 +217,7 @@ pub struct Distribution {
     pub result: &'static str,
     /// Its unit.
     pub unit: &'static str,
-    /// Cases with a value.
+    /// Finished jobs with a value.
     pub cases: usize,
     /// Mean.
     pub mean: f64,
@@ -258,7 +262,9 @@ pub struct SweepSummary<'a> {
 /// How many cases stopped for each reason.
 pub type BTreeCount = std::collections::BTreeMap<&'static str, usize>;
 
-/// The distribution of each result over `rows` and the inputs that move it most.
+/// The distribution of each result over the finished jobs of `rows` and the inputs that move
+/// it most; the interrupted are counted apart, by their reason (a job stopped early is short and
+/// cheap, and would pull every statistic down).
 pub fn summary<'a>(sweep: &'a Sweep, rows: &[SweepRow], shard: (usize, usize)) -> SweepSummary<'a> {
     let mut interrupted = BTreeCount::new();
     for r in rows {
@@ -286,6 +292,7 @@ pub fn summary<'a>(sweep: &'a Sweep, rows: &[SweepRow], shard: (usize, usize)) -
             let pairs: Vec<(usize, f64)> = rows
                 .iter()
                 .enumerate()
+                .filter(|(_, r)| r.figures.finished)
                 .filter_map(|(i, r)| get(&r.figures).map(|v| (i, v)))
                 .collect();
             let mut sorted: Vec<f64> = pairs.iter().map(|p| p.1).collect();
@@ -342,4 +349,70 @@ pub struct SweepOutput<'a> {
     pub summary: SweepSummary<'a>,
     /// The files written, with their paths.
     pub files: Vec<String>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use edrill::explore::LimitUse;
+
+    fn row(case: usize, hours: f64, reason: Option<&'static str>) -> SweepRow {
+        SweepRow {
+            case,
+            inputs: vec![Cell::Number(case as f64)],
+            figures: JobFigures {
+                duration: hours * 3600.0,
+                energy: 10.0 * hours * 3.6e6,
+                mean_power: 10e3,
+                peak_power: 20e3,
+                lowest_state_of_charge: Some(0.5),
+                final_state_of_charge: Some(0.5),
+                finished: reason.is_none(),
+                reason,
+                reason_message: reason.map(String::from),
+                limit_use: LimitUse::default(),
+                energy_by_phase: [0.0; 6],
+            },
+        }
+    }
+
+    #[test]
+    fn the_statistics_are_of_the_finished_jobs_and_the_interrupted_are_counted_apart() {
+        let sweep = edrill_scenario::sweep::parse(
+            "sweep.toml",
+            "scenario = \"reference\"\n[[parameter]]\npath = \"friction.mu\"\nvalues = [0.1, 0.2, 0.3, 0.4, 0.5]\n",
+            None,
+        )
+        .unwrap();
+        // Two jobs stopped early (1 h and 2 h) beside three finished ones of 10, 20 and 30 h:
+        // the interrupted would make the minimum 1 h and the 5 % quantile 1.2 h.
+        let rows = [
+            row(1, 10.0, None),
+            row(2, 1.0, Some("rotary-limit")),
+            row(3, 20.0, None),
+            row(4, 2.0, Some("battery-empty")),
+            row(5, 30.0, None),
+        ];
+        let s = summary(&sweep, &rows, (1, 1));
+        assert_eq!((s.cases, s.finished), (5, 3));
+        assert_eq!(
+            s.interrupted.into_iter().collect::<Vec<_>>(),
+            [("battery-empty", 1), ("rotary-limit", 1)]
+        );
+        let d = s.results.iter().find(|d| d.result == "duration_h").unwrap();
+        // Type-7 quantiles of 10, 20, 30 h, exact but for rounding (1e-12).
+        assert_eq!((d.cases, d.min, d.max), (3, 10.0, 30.0));
+        assert!(
+            (d.p5 - 11.0).abs() < 1e-12 && (d.mean - 20.0).abs() < 1e-12,
+            "{d:?}"
+        );
+        // Over the finished, the duration grows with the input: ρ = +1 (1e-12).
+        assert!((d.moved_by[0].1 - 1.0).abs() < 1e-12, "{:?}", d.moved_by);
+        let soc = s
+            .results
+            .iter()
+            .find(|d| d.result == "lowest_soc_pct")
+            .unwrap();
+        assert_eq!((soc.unit, soc.mean), ("%", 50.0));
+    }
 }

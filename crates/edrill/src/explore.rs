@@ -394,6 +394,11 @@ impl LimitUse {
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map_or("rotary", |(name, _)| name)
     }
+
+    /// The use of the limit closest to binding.
+    pub fn most(&self) -> f64 {
+        self.rotary.max(self.mast).max(self.pump)
+    }
 }
 
 /// A job's figures as one row of a sweep.
@@ -436,10 +441,10 @@ pub const PHASE_KINDS: [PhaseKind; 6] = [
 
 impl JobFigures {
     /// Whether the job is feasible for an optimisation: it finished (no limit stopped it, the
-    /// pack did not run out) and no drive or pump went past its limit.
-    pub fn feasible(&self) -> bool {
-        let u = &self.limit_use;
-        self.finished && u.rotary <= 1.0 && u.mast <= 1.0 && u.pump <= 1.0
+    /// pack did not run out) and no drive or pump used more than `1 − margin` of its limit.
+    pub fn feasible(&self, margin: f64) -> bool {
+        let (u, most) = (&self.limit_use, 1.0 - margin);
+        self.finished && u.rotary <= most && u.mast <= most && u.pump <= most
     }
 
     /// The figures of `result`, the simulation of `job`.
@@ -523,6 +528,10 @@ pub const OBJECTIVE_TOLERANCE: f64 = 1e-9;
 
 struct Problem<F> {
     f: F,
+    /// Most evaluations of `f`; once spent, every point costs the penalty unevaluated.
+    budget: usize,
+    /// The start, evaluated before the search: the first simplex's vertex is not run again.
+    start: Vec<f64>,
     start_objective: f64,
     best: Rc<RefCell<Optimum>>,
     failure: Rc<RefCell<Option<String>>>,
@@ -535,7 +544,11 @@ impl<F: Fn(&[f64]) -> Result<Evaluation, String>> argmin::core::CostFunction for
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
         let penalty = self.start_objective.abs() + 1.0;
         let outside: f64 = x.iter().map(|&u| (-u).max(u - 1.0).max(0.0)).sum();
-        if outside > 0.0 || self.failure.borrow().is_some() {
+        if *x == self.start {
+            return Ok(self.start_objective);
+        }
+        let spent = self.best.borrow().evaluations >= self.budget;
+        if outside > 0.0 || spent || self.failure.borrow().is_some() {
             return Ok(self.start_objective + penalty * (1.0 + outside));
         }
         self.best.borrow_mut().evaluations += 1;
@@ -559,9 +572,10 @@ impl<F: Fn(&[f64]) -> Result<Evaluation, String>> argmin::core::CostFunction for
     }
 }
 
-/// Minimise `f` over the unit cube from the feasible point `start`, with at most about
-/// `max_evaluations` evaluations (Nelder–Mead; its first simplex steps 0.1 along each axis,
-/// inward). `f` returns the objective and whether the point is feasible, or why it failed.
+/// Minimise `f` over the unit cube from the feasible point `start`, with at most
+/// `max_evaluations` evaluations of `f`, the start's included (Nelder–Mead; its first simplex
+/// steps 0.1 along each axis, inward). `f` returns the objective and whether the point is
+/// feasible, or why it failed.
 pub fn minimize<F: Fn(&[f64]) -> Result<Evaluation, String>>(
     f: F,
     start: &[f64],
@@ -593,6 +607,8 @@ pub fn minimize<F: Fn(&[f64]) -> Result<Evaluation, String>>(
     let failure = Rc::new(RefCell::new(None));
     let problem = Problem {
         f,
+        budget: max_evaluations,
+        start: start.to_vec(),
         start_objective: first.objective,
         best: best.clone(),
         failure: failure.clone(),
@@ -600,7 +616,8 @@ pub fn minimize<F: Fn(&[f64]) -> Result<Evaluation, String>>(
     let solver = argmin::solver::neldermead::NelderMead::new(simplex)
         .with_sd_tolerance(OBJECTIVE_TOLERANCE * (first.objective.abs() + 1.0))
         .map_err(|e| ExploreError::Optimiser(e.to_string()))?;
-    // Each iteration evaluates one to n + 2 points; the budget counts iterations.
+    // Each iteration evaluates at least one point: as many iterations as evaluations spend the
+    // budget, the points after it costing the penalty unevaluated.
     let run = Executor::new(problem, solver)
         .configure(|state| state.max_iters(max_evaluations as u64))
         .run();

@@ -1,11 +1,13 @@
-//! `edrill example [NAME]`: print an embedded scenario.
+//! `edrill example [NAME]`: print an embedded scenario or study file.
 
 use anyhow::{Result, bail};
-use edrill_scenario::{EXAMPLES, example};
+use edrill_scenario::{EXAMPLES, STUDY_EXAMPLES, example, study_example};
 use std::io::Write;
 
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  edrill example\n  edrill example crossing > crossing.toml")]
+#[command(
+    after_help = "Examples:\n  edrill example\n  edrill example crossing > crossing.toml\n  edrill example sweep > sweep.toml"
+)]
 pub struct Args {
     /// Example to print; without it, the list.
     pub name: Option<String>,
@@ -22,13 +24,20 @@ pub fn run(args: &Args) -> Result<()> {
             for e in EXAMPLES {
                 writeln!(out, "  {:<14} {}", e.name, e.summary)?;
             }
+            writeln!(
+                out,
+                "Study files (`edrill sweep FILE`, `edrill optimize FILE`; their scenario is \
+                 an embedded example or a file beside them):"
+            )?;
+            for e in STUDY_EXAMPLES {
+                writeln!(out, "  {:<14} {}", e.name, e.summary)?;
+            }
         }
-        Some(name) => match example(name) {
+        Some(name) => match example(name).or_else(|| study_example(name)) {
             Some(e) => write!(out, "{}", e.text)?,
             None => bail!(
                 "no example called {name:?}; known: {}",
-                EXAMPLES
-                    .iter()
+                (EXAMPLES.iter().chain(STUDY_EXAMPLES))
                     .map(|e| e.name)
                     .collect::<Vec<_>>()
                     .join(", ")

@@ -9,9 +9,11 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 #[command(after_help = "\
 A point is feasible when the job finishes on the scenario's pack (no drive or pump limit stops \
-it, the pack does not run out). The search is argmin's Nelder-Mead simplex from the scenario's \
-own settings, within each variable's [min, max]; the result is the best feasible point it \
-evaluated. At that point: the limits' use (load over limit, the largest over the strokes), the \
+it, the pack does not run out) and leaves the file's `margin` (default 10 %) of every drive's and \
+the pump's limit free. The search is argmin's Nelder-Mead simplex from the scenario's \
+own settings, within each variable's [min, max], running at most `max_evaluations` jobs; the \
+result is the best feasible point it evaluated. A variable that ends at one of its bounds is \
+flagged: the bound, not the rig, stopped it there. At that point: the limits' use (load over limit, the largest over the strokes), the \
 smallest of the [battery] sizes that carries the job from full, and the smallest charger with \
 which the days repeat.\n\nExamples:\n  edrill optimize scenarios/optimize.toml --json")]
 pub struct Args {
@@ -43,14 +45,16 @@ pub fn run(args: &Args) -> Result<()> {
     let unit = r.unit;
     writeln!(
         out,
-        "{} on {}: minimise the {} ({} points evaluated)",
-        r.optimisation, r.scenario, r.objective, r.evaluations
+        "{} on {}: minimise the {}, {} of {} jobs run, {:.0} % of every limit kept free",
+        r.optimisation, r.scenario, r.objective, r.evaluations, r.max_evaluations, r.margin_percent
     )?;
+    let with_unit = |v: f64, unit: &Option<String>| match unit {
+        Some(u) => format!("{v:.4} {u}"),
+        None => format!("{v:.4}"),
+    };
     for (name, p) in [("start", &r.start), ("optimum", &r.optimum)] {
-        let settings: Vec<String> = p
-            .settings
-            .iter()
-            .map(|(k, v)| format!("{k} = {v:.4}"))
+        let settings: Vec<String> = (p.settings.iter().zip(&r.variables))
+            .map(|((k, v), var)| format!("{k} = {}", with_unit(*v, &var.unit)))
             .collect();
         writeln!(
             out,
@@ -66,9 +70,24 @@ pub fn run(args: &Args) -> Result<()> {
     }
     writeln!(
         out,
-        "  {:.1} % lower than the scenario's own settings; closest limit at the optimum: {}",
-        r.improvement_percent, r.optimum.binding_limit
+        "  {:.1} % lower than the scenario's own settings; closest limit at the optimum: {} \
+         ({:.0} % of its limit)",
+        r.improvement_percent,
+        r.optimum.binding_limit,
+        100.0 * r.optimum.limit_use.most(),
     )?;
+    for v in &r.variables {
+        if let Some(bound) = v.at_bound {
+            let at = if bound == "min" { v.min } else { v.max };
+            writeln!(
+                out,
+                "  {} is at its {bound} bound ({}): the bound, not the rig, stopped the search \
+                 there; widen it to look further",
+                v.path,
+                with_unit(at, &v.unit)
+            )?;
+        }
+    }
     match r.smallest_pack_kwh {
         Some(kwh) => writeln!(
             out,

@@ -16,9 +16,10 @@ use std::sync::Arc;
 #[command(after_help = "\
 Columns (Parquet or CSV, one row per case): `case` (1-based, in the whole sweep), one column per \
 parameter named by its scenario path (a number in the parameter's unit, or the value as text), \
-then duration_h, energy_kwh, mean_power_kw, peak_power_kw, lowest_soc and final_soc (0-1), \
-status (finished | interrupted), reason (rotary-limit, battery-empty, ...), reason_message, \
-rotary_use, mast_use and pump_use (the largest load over limit in the strokes), binding_limit, \
+then duration_h, energy_kwh, mean_power_kw, peak_power_kw, lowest_soc_pct and final_soc_pct \
+(%), status (finished | interrupted), reason (rotary-limit, battery-empty, ...), \
+reason_message, rotary_use_pct, mast_use_pct and pump_use_pct (the largest load in the strokes, \
+% of its limit), binding_limit, \
 and the energy per kind of phase (installation_kwh, pilot_bore_kwh, tool_change_kwh, \
 reaming_kwh, pullback_kwh, uninstall_kwh). Each Parquet field carries its unit in its metadata \
 (`unit`), and the file the sweep's name, sampling, seed, shard and number of cases.
@@ -26,7 +27,10 @@ reaming_kwh, pullback_kwh, uninstall_kwh). Each Parquet field carries its unit i
 Shards: `--shard i/n` runs the cases i, i+n, i+2n, ... (1-based), the same in every run; without \
 it, JOB_COMPLETION_INDEX (Kubernetes Indexed Job, 0-based) or SLURM_ARRAY_TASK_ID (minus \
 SLURM_ARRAY_TASK_MIN) give i, and `--shards n` or SLURM_ARRAY_TASK_COUNT give n. Each shard \
-writes DIR/sweep-IIII-of-NNNN.parquet; together they are the unsharded run, row for row.\n\nExamples:\n  edrill sweep scenarios/sweep.toml --out sweep\n  edrill sweep scenarios/sweep.toml --out sweep --shard 2/4 --csv")]
+writes DIR/sweep-IIII-of-NNNN.parquet; together they are the unsharded run, row for row.
+
+The summary's statistics (mean, quantiles, Spearman's rho) are over the finished jobs only; the \
+interrupted are counted apart, by their reason, and keep their rows in the files.\n\nExamples:\n  edrill sweep scenarios/sweep.toml --out sweep\n  edrill sweep scenarios/sweep.toml --out sweep --shard 2/4 --csv")]
 pub struct Args {
     /// Sweep file (TOML): `scenario`, `sampling`, `cases`, `seed` and `[[parameter]]` tables.
     pub spec: PathBuf,
@@ -231,7 +235,7 @@ fn print_summary(summary: &SweepOutput) -> Result<()> {
         .collect();
     writeln!(
         out,
-        "  {} finished, {} interrupted{}",
+        "  {} finished, {} interrupted{}; the statistics are of the finished jobs",
         s.finished,
         s.cases - s.finished,
         if stopped.is_empty() {

@@ -224,3 +224,31 @@ fn the_base_may_be_a_file_beside_the_sweep() {
     assert!(s.scenario(&s.cases[2]).is_ok());
     assert!(s.base_name.ends_with("job.toml"));
 }
+
+#[test]
+fn a_star_sets_every_element_of_an_array_and_refuses_an_empty_one() {
+    let mut t: toml::Table =
+        toml::from_str("reaming = [{ advance = 1 }, { advance = 2 }]\nnone = []\n").unwrap();
+    set(
+        &mut t,
+        &segments("reaming[*].advance").unwrap(),
+        Value::Integer(7),
+    )
+    .unwrap();
+    let back: Vec<i64> = (t["reaming"].as_array().unwrap().iter())
+        .map(|r| r["advance"].as_integer().unwrap())
+        .collect();
+    assert_eq!(back, [7, 7]);
+    let e = set(
+        &mut t,
+        &segments("none[*].advance").unwrap(),
+        Value::Integer(1),
+    )
+    .unwrap_err();
+    assert!(e.contains("`none` has no element"), "{e}");
+    assert_eq!(
+        segments("a[*]"),
+        Some(vec![Segment::Key("a".into()), Segment::Each])
+    );
+    assert_eq!(segments("a[x]"), None);
+}

@@ -322,3 +322,22 @@ fn the_optimiser_refuses_an_infeasible_start_and_reports_a_failing_objective() {
     let e = minimize(fails, &[0.5], 100).unwrap_err();
     assert!(e.to_string().contains("the job failed"), "{e}");
 }
+
+#[test]
+fn the_optimiser_runs_the_objective_at_most_its_budget_and_counts_every_run() {
+    // Rosenbrock's valley: the simplex needs 88 runs to converge, past these budgets. Exact
+    // counts; with a budget it does not reach, it stops on its own.
+    for budget in [1, 2, 7, 40, 87, 1000] {
+        let runs = std::cell::Cell::new(0usize);
+        let f = |x: &[f64]| {
+            runs.set(runs.get() + 1);
+            Ok(Evaluation {
+                objective: (x[0] - 0.9).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2),
+                feasible: true,
+            })
+        };
+        let o = minimize(f, &[0.2, 0.2], budget).unwrap();
+        assert_eq!(runs.get(), budget.min(88), "budget {budget}");
+        assert_eq!(o.evaluations, runs.get(), "budget {budget}");
+    }
+}
