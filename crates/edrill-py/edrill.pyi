@@ -200,9 +200,11 @@ def calibrate(
     until: Optional[str] = None,
     bootstrap: Optional[int] = None,
     seed: int = 1,
+    pass_: Optional[str] = None,
 ) -> dict[str, Any]:
     """The models calibrated from a drive log (`edrill calibrate SCENARIO LOG --json`); `fit`
-    one of se-over-eta, se, eta, se-and-eta, eta-map; `from_` is `--from`. Raises ScenarioError
+    one of se-over-eta, se, eta, se-and-eta, eta-map; `from_` is `--from`, `pass_` is `--pass`
+    (pilot, reaming[0], ..., pullback: the pass of a whole job's log to fit). Raises ScenarioError
     for a bad scenario or log, ValueError for a bad option."""
 
 def optimize(spec: str) -> dict[str, Any]:

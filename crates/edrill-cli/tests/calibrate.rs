@@ -609,3 +609,115 @@ fn the_reference_jobs_ream_under_the_bit_rock_law_is_calibrated_back() {
     assert!((se / 10.0 - 1.0).abs() < 5e-3, "SE {se}");
     assert_eq!(v["layers"].as_array().unwrap().len(), 1, "{}", v["layers"]);
 }
+
+#[test]
+fn a_whole_jobs_log_is_split_into_its_passes_and_each_fitted_with_its_own_tool() {
+    // The whole reference job's power.csv: pilot, ream and pullback in one log. Truth: SE =
+    // 10 kWh/m3 over η = 0.35 (SE/η = 28.57 kWh/m3) and μ·β = 0.3 · 0.5 = 0.15. The issue's
+    // targets: SE/η within 3 %, μ·β within 10 % (measured 0.001 % and 0.3 %).
+    let d = dir("whole-job");
+    assert!(
+        edrill(&["run", "--quiet", "--out", d.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let labelled = d.join("power.csv");
+    // The same log without its phase column: the passes come from the tool's travel.
+    let text = std::fs::read_to_string(&labelled).unwrap();
+    let bare: String = (text.lines())
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells.remove(1);
+            cells.join(",") + "\n"
+        })
+        .collect();
+    assert!(text.starts_with("t_s,phase,") && !bare.contains("phase"));
+    let unlabelled = d.join("no-phase.csv");
+    std::fs::write(&unlabelled, bare).unwrap();
+    let truth = 10.0 / 0.35;
+    for log in [&labelled, &unlabelled] {
+        let log = log.to_str().unwrap();
+        // Three passes and no --pass: refused, with the passes and what to give.
+        let out = edrill(&["calibrate", log, "--scenario", "reference"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("holds 3 passes")
+                && err.contains("pilot: pushed in")
+                && err.contains("reaming[0]: pulled out")
+                && err.contains("--pass reaming[0]"),
+            "{err}"
+        );
+        for pass in ["reaming[0]", "pilot"] {
+            let v = json(&[
+                "calibrate",
+                log,
+                "--scenario",
+                "reference",
+                "--pass",
+                pass,
+                "--json",
+            ]);
+            assert_eq!(v["pass"], pass);
+            let names: Vec<&str> = (v["log_passes"].as_array().unwrap().iter())
+                .map(|p| p["name"].as_str().unwrap())
+                .collect();
+            assert_eq!(names, ["pilot", "reaming[0]", "pullback"], "{log}");
+            let p = v["parameters"].as_array().unwrap();
+            assert_eq!(p[0]["name"], "mu_beta");
+            let mu_beta = p[0]["value"].as_f64().unwrap();
+            assert!(
+                (mu_beta / 0.15 - 1.0).abs() < 0.1,
+                "{log} {pass}: μ·β {mu_beta}"
+            );
+            let layers: Vec<f64> = (p.iter())
+                .filter(|q| q["name"].as_str().unwrap().starts_with("se_over_eta"))
+                .map(|q| q["value"].as_f64().unwrap() / 3.6e6)
+                .collect();
+            assert_eq!(layers.len(), 1, "{log} {pass}: one soil, {layers:?}");
+            assert!(
+                (layers[0] / truth - 1.0).abs() < 0.03,
+                "{log} {pass}: {layers:?}"
+            );
+        }
+        let out = edrill(&[
+            "calibrate",
+            log,
+            "--scenario",
+            "reference",
+            "--pass",
+            "reaming[3]",
+        ]);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(
+            String::from_utf8_lossy(&out.stderr)
+                .contains("expected one of pilot, reaming[0], pullback")
+        );
+    }
+    // The pilot's window fitted with the reference's reamer ([tool]): the push against a reamer
+    // is warned of, μ·β comes out non-physical (about −1.1) and is warned of, and the scenario is
+    // not written.
+    let written = d.join("calibrated.toml");
+    let out = edrill(&[
+        "calibrate",
+        unlabelled.to_str().unwrap(),
+        "--scenario",
+        "reference",
+        "--until",
+        "5.28 h",
+        "--write-scenario",
+        written.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("pushes the tool in, as a pilot does, but the [tool] is a reamer"),
+        "{err}"
+    );
+    assert!(
+        err.contains("mu_beta = -") && err.contains("outside its physical range"),
+        "{err}"
+    );
+    assert!(err.contains("--write-scenario: not written"), "{err}");
+    assert!(!written.exists());
+}

@@ -675,10 +675,10 @@ fn sweep<'py>(
 
 /// The models calibrated from a drive log (`edrill calibrate SCENARIO LOG --json`): the fitted
 /// parameters with their intervals, the layers, the pump law and the drives. The options as
-/// the command line names them (`from_` for `--from`); saving to a library and writing a
+/// the command line names them (`from_` for `--from`, `pass_` for `--pass`); saving to a library and writing a
 /// scenario are the command line's.
 #[pyfunction]
-#[pyo3(signature = (scenario, log, *, mapping=None, fit="se-over-eta", thrust=None, from_=None, until=None, bootstrap=None, seed=1))]
+#[pyo3(signature = (scenario, log, *, mapping=None, fit="se-over-eta", thrust=None, from_=None, until=None, bootstrap=None, seed=1, pass_=None))]
 #[allow(clippy::too_many_arguments)]
 fn calibrate<'py>(
     py: Python<'py>,
@@ -691,6 +691,7 @@ fn calibrate<'py>(
     until: Option<String>,
     bootstrap: Option<usize>,
     seed: u64,
+    pass_: Option<String>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let study = study_of(py, scenario)?;
     let options = edrill_study::calibrate::CalibrateOptions {
@@ -700,6 +701,7 @@ fn calibrate<'py>(
         until,
         bootstrap,
         seed,
+        pass: pass_,
     };
     let drive_log = edrill_scenario::drivelog::load_log(&log, mapping.as_deref())
         .map_err(|e| scenario_error(py, e))?;

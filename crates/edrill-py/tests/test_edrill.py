@@ -467,3 +467,11 @@ def test_a_calibration_equals_the_clis(tmp_path):
     assert r["parameters"][0]["name"] == "mu_beta"
     with pytest.raises(ValueError, match="se-over-eta"):
         edrill.calibrate(str(scenario), str(log), fit="speed")
+    # The whole job's log: one pass named, as --pass names it; none named, refused with the list.
+    c = cli("calibrate", str(log), "--scenario", str(scenario), "--pass", "reaming[0]",
+            "--fit", "se", "--thrust", "0 N", "--json")
+    r = edrill.calibrate(str(scenario), str(log), fit="se", thrust="0 N", pass_="reaming[0]")
+    same(r, c, "calibrate --pass")
+    assert [p["name"] for p in r["log_passes"]] == ["pilot", "reaming[0]", "pullback"]
+    with pytest.raises(ValueError, match=r"--pass reaming\[0\]"):
+        edrill.calibrate(str(scenario), str(log))

@@ -7,8 +7,10 @@
 //! `rig_torque_nm`, `rig_force_kn`, `axial_speed_m_per_min`, `pump_pressure_bar`,
 //! `flow_l_per_min`, `rotary_electrical_kw` (the drive's electrical input; an `_per_` is a `/`, other `_`
 //! separate unit symbols), or
-//! `rig_torque [kN m]`, `rig_torque (kN m)`. Other columns are ignored, so `edrill run --out`'s
-//! `power.csv` reads as a log. An empty cell is not measured (NaN).
+//! `rig_torque [kN m]`, `rig_torque (kN m)`. A column `phase` (or one mapped as `phase = { column
+//! = "..." }`) labels each sample's phase, as text: a whole job's log is split into its passes by
+//! it. Other columns are ignored, so `edrill run --out`'s `power.csv` reads as a whole job's log.
+//! An empty cell is not measured (NaN).
 //!
 //! **LAS 2.0** (CWLS): `~V` (`VERS. 2.0`, `WRAP. YES|NO`), `~W` (`NULL.`; the other well items are
 //! ignored), `~C` (one `MNEM.UNIT  API : DESCRIPTION` line per curve, in the data's order), `~P`
@@ -252,6 +254,8 @@ pub struct LogMapping {
     pub channels: BTreeMap<String, MappedChannel>,
     /// The CSV delimiter, when not told from the header.
     pub delimiter: Option<u8>,
+    /// The CSV column of each sample's phase label.
+    pub phase: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -272,6 +276,17 @@ pub fn parse_mapping(name: &str, text: &str) -> R<LogMapping> {
         let span = value.span();
         let field = format!("log.{key}");
         let err = |m: String| src.error(span.clone(), &field, m);
+        if key == "phase" {
+            let column = (value.get_ref().as_table())
+                .filter(|t| t.keys().all(|k| k == "column"))
+                .and_then(|t| t.get("column"))
+                .and_then(|v| v.as_str())
+                .ok_or_else(|| {
+                    err("expected `phase = { column = \"<header>\" }` (a text column)".into())
+                })?;
+            mapping.phase = Some(column.to_string());
+            continue;
+        }
         if key == "delimiter" {
             match value.get_ref().as_str() {
                 Some(d) if d.len() == 1 => mapping.delimiter = Some(d.as_bytes()[0]),
@@ -353,6 +368,7 @@ fn assemble(
     file: &str,
     header_line: usize,
     values: Vec<Option<Vec<f64>>>,
+    phase: Option<Vec<String>>,
     lines: &[usize],
     time_columns: &[usize],
 ) -> R<DriveLog> {
@@ -413,6 +429,7 @@ fn assemble(
         rotary_power: take("rotary_power"),
         mast_power: take("mast_power"),
         pump_power: take("pump_power"),
+        phase,
     })
 }
 
@@ -553,6 +570,23 @@ pub fn parse_csv_log(name: &str, text: &str, mapping: Option<&LogMapping>) -> R<
             }
         }
     }
+    let phase_column = match mapping.and_then(|m| m.phase.as_deref()) {
+        Some(column) => Some(
+            (heads.iter())
+                .position(|(_, h)| h.trim_matches('"') == column)
+                .ok_or_else(|| {
+                    error(
+                        name,
+                        header_line,
+                        0,
+                        "log.phase",
+                        format!("no column `{column}` in the header for the phase"),
+                    )
+                })?,
+        ),
+        None => (heads.iter()).position(|(_, h)| h.trim_matches('"').eq_ignore_ascii_case("phase")),
+    };
+    let mut phase = phase_column.map(|_| Vec::new());
     let mut values: Vec<Option<Vec<f64>>> = vec![None; CHANNELS.len()];
     for b in &bound {
         values[b.channel] = Some(Vec::new());
@@ -595,10 +629,13 @@ pub fn parse_csv_log(name: &str, text: &str, mapping: Option<&LogMapping>) -> R<
             };
             values[b.channel].as_mut().expect("bound").push(v * b.scale);
         }
+        if let (Some(k), Some(p)) = (phase_column, phase.as_mut()) {
+            p.push(row[k].1.trim_matches('"').to_string());
+        }
         lines.push(line);
         time_columns.push(time_index.map_or(0, |b| row[b.index].0));
     }
-    assemble(name, header_line, values, &lines, &time_columns)
+    assemble(name, header_line, values, phase, &lines, &time_columns)
 }
 
 /// Parse a LAS 2.0 drive log's text (`mapping` for mnemonics other than the usual ones).
@@ -903,7 +940,7 @@ pub fn parse_las(name: &str, text: &str, mapping: Option<&LogMapping>) -> R<Driv
         lines.push(at.1);
         time_columns.push(at.2);
     }
-    assemble(name, curves_line, values, &lines, &time_columns)
+    assemble(name, curves_line, values, None, &lines, &time_columns)
 }
 
 /// Read a drive log file: LAS 2.0 when its name ends in `.las` or its text starts with `~V`,

@@ -3,15 +3,27 @@
 //! law ([`edrill::calibrate`]), with 95 % intervals (and, on request, bootstrap intervals).
 //! Reading the log is the scenario crate's ([`edrill_scenario::drivelog`]); writing the values
 //! into a scenario's text is too ([`edrill_scenario::calibrated`]).
+//!
+//! **A whole job's log** is split into its passes ([`edrill::calibrate::split_passes`]: by its
+//! phase labels, else by the tool's travel) and each is matched to the scenario job's pass of
+//! the same order and direction (`pilot`, `reaming[0]`, …, `pullback`). The fit takes one pass,
+//! with that pass's own tool, cutting law and efficiency: the one `--pass` names. A log of
+//! several passes without `--pass`, or whose passes do not match the job's, is refused with the
+//! passes it holds. A one-pass log is fitted whole, with `--pass`'s tool or else the `[tool]`;
+//! a pass that travels the other way than its tool cuts (a pilot's push against a reamer) is
+//! warned of.
 
 use crate::{Context, Error, Result, Study, Warning, WarningKind};
-use edrill::calibrate::DriveLog;
 use edrill::calibrate::{
-    Calibration, CalibrationInput, CutUnknowns, DriveCalibration, FitOptions, Parameter,
-    ParameterKind, SampleKind, calibrate, calibrate_drives,
+    Calibration, CalibrationInput, CutUnknowns, DriveCalibration, DriveLog, FitOptions, LogPass,
+    Parameter, ParameterKind, PassKind, SampleKind, Travel, calibrate, calibrate_drives,
+    split_passes,
 };
 use edrill::cutting::ToolEfficiency;
+use edrill::cutting::ToolFace;
 use edrill::hydraulics::PressureModel;
+use edrill::mission::state::PhaseKind;
+use edrill::mission::{Pass, Phase};
 use edrill::units::{Dimension, parse_as};
 use serde::Serialize;
 
@@ -76,6 +88,149 @@ pub struct CalibrateOptions {
     pub bootstrap: Option<usize>,
     /// Seed of the bootstrap's resampling.
     pub seed: u64,
+    /// The pass of the scenario's job the log (or the part of a whole job's log) is:
+    /// `pilot`, `reaming[0]`, …, `pullback`.
+    pub pass: Option<String>,
+}
+
+/// A pass of the log matched to the scenario's job.
+#[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct MatchedPass {
+    /// The job's pass: `pilot`, `reaming[0]`, …, `pullback`.
+    pub name: String,
+    /// Which way the tool travels.
+    pub travel: edrill::calibrate::Travel,
+    /// Its first and last sample's time, h.
+    pub hours: (f64, f64),
+    /// The tool's position at its first and last working sample, m.
+    pub positions_m: (f64, f64),
+    /// Its samples.
+    pub samples: usize,
+}
+
+impl MatchedPass {
+    fn of(p: &LogPass, name: &str) -> Self {
+        Self {
+            name: name.to_string(),
+            travel: p.travel,
+            hours: (p.time.0 / 3600.0, p.time.1 / 3600.0),
+            positions_m: p.positions,
+            samples: p.end - p.start,
+        }
+    }
+}
+
+/// The drilling passes of the scenario's job, by name, in order.
+fn job_passes(s: &edrill_scenario::Scenario) -> Vec<(String, Pass)> {
+    let mut reams = 0;
+    (s.job.iter().flat_map(|j| &j.phases))
+        .filter_map(|p| match p {
+            Phase::Drilling(pass) => Some(pass.clone()),
+            _ => None,
+        })
+        .filter_map(|pass| {
+            let name = match pass.kind {
+                PhaseKind::PilotBore => "pilot".to_string(),
+                PhaseKind::Reaming => {
+                    reams += 1;
+                    format!("reaming[{}]", reams - 1)
+                }
+                PhaseKind::Pullback => "pullback".to_string(),
+                _ => return None,
+            };
+            Some((name, pass))
+        })
+        .collect()
+}
+
+fn travel_of(kind: PhaseKind) -> Travel {
+    if kind == PhaseKind::PilotBore {
+        Travel::In
+    } else {
+        Travel::Out
+    }
+}
+
+fn describe(p: &LogPass, name: Option<&str>) -> String {
+    let way = match p.travel {
+        Travel::In => "pushed in",
+        Travel::Out => "pulled out",
+    };
+    format!(
+        "{}{way} {:.1} → {:.1} m, {:.2} to {:.2} h",
+        name.map_or(String::new(), |n| format!("{n}: ")),
+        p.positions.0,
+        p.positions.1,
+        p.time.0 / 3600.0,
+        p.time.1 / 3600.0
+    )
+}
+
+/// The log's passes named by the job's: by their labels (the k-th ream is `reaming[k]`), else
+/// by order and direction; refused, listing both, where they do not match.
+fn match_passes(
+    found: &[LogPass],
+    job: &[(String, Pass)],
+    shown: &str,
+    scenario: &str,
+) -> Result<Vec<(String, LogPass)>> {
+    let listed = |named: &[Option<&str>]| -> String {
+        (found.iter().zip(named))
+            .map(|(p, n)| describe(p, *n))
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    let job_names: Vec<&str> = job.iter().map(|(n, _)| n.as_str()).collect();
+    let refuse = |why: String| {
+        Error::invalid(
+            shown.to_string(),
+            format!(
+                "{why} ({scenario}'s job drills {}): fit one pass of it with --from and --until \
+                 and name it with --pass",
+                if job_names.is_empty() {
+                    "nothing: it has no [job]".to_string()
+                } else {
+                    job_names.join(", ")
+                }
+            ),
+        )
+    };
+    let mut names = Vec::new();
+    if found.iter().all(|p| p.kind.is_some()) {
+        let mut reams = 0;
+        for p in found {
+            let name = match p.kind.expect("labelled") {
+                PassKind::Pilot => "pilot".to_string(),
+                PassKind::Ream => {
+                    reams += 1;
+                    format!("reaming[{}]", reams - 1)
+                }
+                PassKind::Pullback => "pullback".to_string(),
+            };
+            if !job_names.contains(&name.as_str()) {
+                return Err(refuse(format!(
+                    "the log's passes by its phase labels are {}; its {name} is not a pass of \
+                     the scenario's job",
+                    listed(&vec![None; found.len()])
+                )));
+            }
+            names.push(name);
+        }
+    } else {
+        let fits = found.len() == job.len()
+            && (found.iter().zip(job)).all(|(p, (_, pass))| p.travel == travel_of(pass.kind));
+        if !fits {
+            return Err(refuse(format!(
+                "the log holds {} passes by the tool's travel ({}), which do not match the \
+                 job's passes in number and direction",
+                found.len(),
+                listed(&vec![None; found.len()])
+            )));
+        }
+        names = job.iter().map(|(n, _)| n.clone()).collect();
+    }
+    Ok(names.into_iter().zip(found.iter().copied()).collect())
 }
 
 /// A fitted parameter as `--json` prints it.
@@ -113,6 +268,11 @@ pub struct CalibrationReport {
     pub log: String,
     /// The scenario's name.
     pub scenario: String,
+    /// The job's pass fitted (`--pass`), with its own tool; none: the `[tool]`.
+    pub pass: Option<String>,
+    /// The passes the log holds, matched to the job's (one, named `the log` without `--pass`,
+    /// for a log of one pass).
+    pub log_passes: Vec<MatchedPass>,
     /// The fitted parameters.
     pub parameters: Vec<ParameterRow>,
     /// Layers along the bore, m.
@@ -170,6 +330,8 @@ fn report(
     CalibrationReport {
         log: log.to_string(),
         scenario: scenario.to_string(),
+        pass: None,
+        log_passes: Vec::new(),
         parameters: c
             .parameters
             .iter()
@@ -228,14 +390,31 @@ pub struct CalibrationStudy {
 impl CalibrationStudy {
     /// The values to write into the scenario (`--write-scenario`): μ·β, one SE (the layers'
     /// mean weighted by their cutting samples; SE/η times the scenario's η), η or η's map, the
-    /// pump law or the mud; with the warnings of what is not written.
+    /// pump law or the mud; with the warnings of what is not written. Refused where a fitted
+    /// value of the cut or the wall lies outside its physical range
+    /// ([`ParameterKind::physical_range`]): a scenario is never given a value the log does not
+    /// support.
     pub fn scenario_values(
         &self,
         study: &Study,
         fit: Fit,
         source: &str,
-    ) -> (edrill_scenario::calibrated::Calibrated, Vec<String>) {
+    ) -> Result<(edrill_scenario::calibrated::Calibrated, Vec<String>)> {
         let (c, d) = (&self.calibration, &self.drives);
+        let outside: Vec<String> = (c.parameters.iter())
+            .filter(|p| !p.kind.is_physical(p.value))
+            .map(|p| p.kind.show(p.value))
+            .collect();
+        if !outside.is_empty() {
+            return Err(Error::invalid(
+                "--write-scenario",
+                format!(
+                    "not written: {} outside the physical range; check the pass (--pass), the \
+                     tool and the thrust the log was drilled with",
+                    outside.join(", ")
+                ),
+            ));
+        }
         let s = study.scenario();
         let mut warnings = Vec::new();
         // One soil in a scenario: the layers' values weighted by their samples.
@@ -315,11 +494,101 @@ impl CalibrationStudy {
                     .into(),
             );
         }
-        (values, warnings)
+        Ok((values, warnings))
     }
 }
 
+/// A pass of the log to fit, its job's pass (by `--pass`), which way it travels, and the log's
+/// passes matched to the job's.
+type PassOfLog = (
+    DriveLog,
+    Option<(String, Pass)>,
+    Option<Travel>,
+    Vec<MatchedPass>,
+);
+
 impl Study {
+    /// The part of `log` to fit (the pass `--pass` names, out of a whole job's log), the job's
+    /// pass it is, which way it travels, and the log's passes.
+    fn pass_of(
+        &self,
+        log: DriveLog,
+        shown: &str,
+        options: &CalibrateOptions,
+        fit: &FitOptions,
+    ) -> Result<PassOfLog> {
+        let s = &self.scenario;
+        let job = job_passes(s);
+        let job_names = || {
+            (job.iter().map(|(n, _)| n.as_str()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let named = match &options.pass {
+            None => None,
+            Some(name) => {
+                let name = name.trim().trim_start_matches("job.");
+                let reams = job.iter().filter(|(n, _)| n.starts_with("reaming")).count();
+                let name = if name == "reaming" && reams == 1 {
+                    "reaming[0]"
+                } else {
+                    name
+                };
+                let pass = job.iter().find(|(n, _)| n == name).cloned();
+                Some(pass.ok_or_else(|| {
+                    Error::invalid(
+                        "--pass",
+                        format!(
+                            "{name:?} is not a pass of {}'s job: expected one of {}",
+                            s.name,
+                            if job.is_empty() {
+                                "none (the scenario has no [job])".to_string()
+                            } else {
+                                job_names()
+                            }
+                        ),
+                    )
+                })?)
+            }
+        };
+        let found = split_passes(&log, &fit.segmenter);
+        if found.len() <= 1 {
+            let travel = found.first().map(|p| p.travel);
+            let listed = (found.iter())
+                .map(|p| MatchedPass::of(p, named.as_ref().map_or("the log", |n| &n.0)))
+                .collect();
+            return Ok((log, named, travel, listed));
+        }
+        let matched = match_passes(&found, &job, shown, &s.name)?;
+        let listed: Vec<MatchedPass> = (matched.iter())
+            .map(|(n, p)| MatchedPass::of(p, n))
+            .collect();
+        let said = (matched.iter())
+            .map(|(n, p)| describe(p, Some(n)))
+            .collect::<Vec<_>>()
+            .join("; ");
+        let Some((name, pass)) = named else {
+            let example = (matched.iter().map(|(n, _)| n.as_str()))
+                .find(|n| n.starts_with("reaming"))
+                .unwrap_or(&matched[0].0);
+            return Err(Error::invalid(
+                shown.to_string(),
+                format!(
+                    "the log holds {} passes of the job ({said}); each cuts with its own tool, \
+                     and the fit takes one: name it with --pass, e.g. --pass {example}",
+                    matched.len()
+                ),
+            ));
+        };
+        let (_, p) = (matched.iter().find(|(n, _)| *n == name)).ok_or_else(|| {
+            Error::invalid(
+                "--pass",
+                format!("{name:?} is not in the log, whose passes are: {said}"),
+            )
+        })?;
+        Ok((log.pass(p), Some((name, pass)), Some(p.travel), listed))
+    }
+
     /// Fits the scenario's models to `log` (named `shown` in messages).
     pub fn calibrate(
         &self,
@@ -337,17 +606,54 @@ impl Study {
             time(&options.from, "from", f64::NEG_INFINITY)?,
             time(&options.until, "until", f64::INFINITY)?,
         );
-        let power = s.power.as_ref().ok_or_else(|| {
-            Error::missing(
-                &s.name,
-                "the scenario has no [tool] section: the fit needs the tool's face",
-            )
-        })?;
+        let fit_options = FitOptions::default();
+        let (log, pass, travel, log_passes) = self.pass_of(log, shown, options, &fit_options)?;
+        // The cut: the named pass's own, else the [tool]'s.
+        let (face, efficiency, law, set_thrust, soil_se) = match &pass {
+            Some((_, p)) => (
+                p.tool,
+                ToolEfficiency::Constant(p.tool_efficiency),
+                p.law,
+                p.thrust,
+                p.specific_energy,
+            ),
+            None => {
+                let power = s.power.as_ref().ok_or_else(|| {
+                    Error::missing(
+                        &s.name,
+                        "the scenario has no [tool] section: the fit needs the tool's face (or \
+                         name the job's pass the log is with --pass)",
+                    )
+                })?;
+                (
+                    power.tool.face,
+                    power.tool.efficiency.clone(),
+                    s.cutting,
+                    power.envelope.thrusts.first().copied().unwrap_or(0.0),
+                    power.soil.specific_energy,
+                )
+            }
+        };
+        let tool = pass
+            .as_ref()
+            .map_or("the [tool]".to_string(), |(n, _)| format!("job.{n}'s tool"));
+        let mut notes = Vec::new();
+        match (travel, face) {
+            (Some(Travel::In), ToolFace::Reamer { .. }) => notes.push(format!(
+                "the log's pass pushes the tool in, as a pilot does, but {tool} is a reamer: is \
+                 it the right pass? (name the job's pass with --pass)"
+            )),
+            (Some(Travel::Out), ToolFace::Pilot { .. }) => notes.push(format!(
+                "the log's pass pulls the tool out, as a ream or the pullback does, but {tool} is \
+                 a pilot bit: is it the right pass? (name the job's pass with --pass)"
+            )),
+            _ => {}
+        }
         let thrust = match &options.thrust {
             Some(t) => parse_as(t, Dimension::FORCE, "20 kN").context_with(|| "--thrust".into())?,
-            None => power.envelope.thrusts.first().copied().unwrap_or(0.0),
+            None => set_thrust,
         };
-        let constant_eta = || match &power.tool.efficiency {
+        let constant_eta = || match &efficiency {
             ToolEfficiency::Constant(eta) => Ok(*eta),
             ToolEfficiency::Map(_) => Err(Error::invalid(
                 "--fit se",
@@ -360,11 +666,11 @@ impl Study {
                 efficiency: constant_eta()?,
             },
             Fit::Eta => CutUnknowns::Efficiency {
-                specific_energy: power.soil.specific_energy,
+                specific_energy: soil_se,
             },
             Fit::SeAndEta => CutUnknowns::SpecificEnergyAndEfficiency,
             Fit::EtaMap => CutUnknowns::EfficiencyMap {
-                specific_energy: power.soil.specific_energy,
+                specific_energy: soil_se,
             },
         };
         let stations =
@@ -373,20 +679,22 @@ impl Study {
         let input = CalibrationInput {
             geometry: &geometry,
             string: s.string.friction(),
-            face: power.tool.face,
+            face,
             thrust,
-            law: s.cutting,
-            efficiency: match &power.tool.efficiency {
+            law,
+            efficiency: match &efficiency {
                 ToolEfficiency::Constant(eta) => *eta,
                 ToolEfficiency::Map(_) => edrill::cutting::DEFAULT_TOOL_EFFICIENCY,
             },
             unknowns,
         };
-        let fit_options = FitOptions::default();
-        let c = calibrate(&log, &input, &fit_options).context_with(|| shown.to_string())?;
+        let mut c = calibrate(&log, &input, &fit_options).context_with(|| shown.to_string())?;
+        c.warnings.splice(0..0, notes);
         let drives = calibrate_drives(&log, &c.segmentation, &s.rig.pressure)
             .context_with(|| format!("{shown}: the pump law and the drives"))?;
         let mut report = report(shown, &s.name, log.len(), &c, &drives);
+        report.pass = pass.map(|(name, _)| name);
+        report.log_passes = log_passes;
         if let Some(n) = options.bootstrap {
             let context = || format!("{shown}: bootstrap");
             let mut b =

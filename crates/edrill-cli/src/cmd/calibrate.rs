@@ -16,20 +16,27 @@ use std::path::PathBuf;
 The log is CSV (columns named by channel and unit: t_s, tool_position_m, rotary_speed_rpm, \
 rig_torque_nm, rig_force_kn, optional axial_speed_m_per_min, pump_pressure_bar, \
 flow_l_per_min, rotary_kw ...; `edrill run --out`'s power.csv reads as one) or LAS 2.0 (.las). \
---mapping names a rig's own columns in a [log] section. One log is one pass (a pilot, or a ream). \
+--mapping names a rig's own columns in a [log] section. A whole job's log (with a `phase` column, \
+or by the tool's travel) is split into its passes and matched to the job's: --pass names the one \
+to fit, with its own tool. \
 The fit: torque & drag with the scenario's string and bore, the paper's cut at the set thrust; \
 Gauss-Newton (argmin), intervals from s²(JᵀWJ)⁻¹ and Student t. Where the log has them, the \
 pump law (the scenario's form: base + per metre, or a Bingham mud's PV and YP through the \
 circuit) is fitted to the pump's steady states, and each drive's efficiency to its electrical \
 power (rotary_electrical_kw, mast_electrical_kw, pump_electrical_kw).\n\n\
 --svg: measured and fitted rig torque and rig force against the tool position (cutting samples), \
-and the pump pressure (steady states).\n\nExamples:\n  edrill example reference > reference.toml\n  edrill run reference.toml --out job\n  edrill calibrate job/power.csv --scenario reference.toml --from \"5.8 h\" --until \"16.6 h\"")]
+and the pump pressure (steady states).\n\nExamples:\n  edrill example reference > reference.toml\n  edrill run reference.toml --out job\n  edrill calibrate job/power.csv --scenario reference.toml --pass reaming[0]\n  edrill calibrate ream.csv --scenario reference --from \"5.8 h\" --until \"16.6 h\"")]
 pub struct Args {
     /// The drive log (CSV or LAS 2.0).
     pub log: PathBuf,
-    /// The scenario whose bore, string and tool the log was drilled with.
+    /// The scenario whose bore, string and tool the log was drilled with (a file, or an
+    /// embedded example's name).
     #[arg(long)]
     pub scenario: PathBuf,
+    /// The pass of the scenario's job the log is, or the one to fit out of a whole job's log:
+    /// pilot, reaming[0], ..., pullback (fitted with that pass's own tool).
+    #[arg(long, value_name = "PASS")]
+    pub pass: Option<String>,
     /// A TOML file with a [log] section mapping channels to the log's columns and units.
     #[arg(long, value_name = "FILE")]
     pub mapping: Option<PathBuf>,
@@ -181,9 +188,20 @@ fn write_scenario(
     shown: &str,
     path: &std::path::Path,
 ) -> Result<()> {
-    let text = std::fs::read_to_string(&args.scenario)
-        .with_context(|| format!("cannot read {}", args.scenario.display()))?;
-    let (values, warnings) = calibration.scenario_values(study, args.fit, shown);
+    let text = match super::embedded(&args.scenario) {
+        Some(e) => e.text.to_string(),
+        None => std::fs::read_to_string(&args.scenario)
+            .with_context(|| format!("cannot read {}", args.scenario.display()))?,
+    };
+    let (values, warnings) = match calibration.scenario_values(study, args.fit, shown) {
+        Ok(v) => v,
+        Err(e) => {
+            for w in &calibration.report.warnings {
+                eprintln!("warning: {}", w.message);
+            }
+            return Err(e.into());
+        }
+    };
     let (out, _, left_out) = edrill_scenario::calibrated::rewrite(
         &args.scenario.display().to_string(),
         &text,
@@ -197,7 +215,10 @@ fn write_scenario(
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let study = super::study(Some(&args.scenario))?;
+    let study = match super::embedded(&args.scenario) {
+        Some(e) => super::study_or(None, e.name)?,
+        None => super::study(Some(&args.scenario))?,
+    };
     let s = study.scenario();
     let log = edrill_scenario::drivelog::load_log(&args.log, args.mapping.as_deref())?;
     let shown = args.log.display().to_string();
@@ -208,6 +229,7 @@ pub fn run(args: &Args) -> Result<()> {
         until: args.until.clone(),
         bootstrap: args.bootstrap,
         seed: args.seed,
+        pass: args.pass.clone(),
     };
     let calibration = study.calibrate(&log, &shown, &options)?;
     let (c, drives) = (&calibration.calibration, &calibration.drives);

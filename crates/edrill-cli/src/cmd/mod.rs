@@ -125,6 +125,12 @@ pub fn study(file: Option<&Path>) -> Result<Study> {
     Ok(study)
 }
 
+/// The embedded example `path` names, where no such file exists (`--scenario reference`).
+pub fn embedded(path: &Path) -> Option<&'static edrill_scenario::Example> {
+    let name = path.to_str()?;
+    (!path.exists()).then(|| edrill_scenario::example(name))?
+}
+
 /// The study of the scenario in `file`, or of the embedded example `example`; warnings go to
 /// stderr.
 pub fn study_or(file: Option<&Path>, example: &str) -> Result<Study> {

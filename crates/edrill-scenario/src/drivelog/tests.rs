@@ -37,6 +37,7 @@ fn csv_columns_are_read_by_their_unit_suffix() {
         max_relative = 1e-15
     );
     assert!(log.flow.is_none() && log.rotary_power.is_none());
+    assert_eq!(log.phase, Some(vec!["ream".to_string(); 3]));
 }
 
 #[test]
@@ -77,6 +78,22 @@ fn a_mapping_file_names_a_rigs_own_columns() {
     let log = parse_csv_log("rig.csv", text, Some(&mapping)).unwrap();
     assert_eq!(log.rig_torque, vec![1500.0, 1500.0]);
     assert_eq!(log.rig_force, vec![3000.0, 3000.0]);
+    assert_eq!(log.phase, None);
+    // The rig's own state column as the phase.
+    let with_phase = format!("{MAPPING}phase = {{ column = \"Bemerkung\" }}\n");
+    let mapping = parse_mapping("map.toml", &with_phase).unwrap();
+    let log = parse_csv_log("rig.csv", text, Some(&mapping)).unwrap();
+    assert_eq!(log.phase, Some(vec!["x".to_string(), "y".to_string()]));
+    let e = parse_mapping("map.toml", &format!("{MAPPING}phase = {{ column = 3 }}\n")).unwrap_err();
+    assert_eq!((e.line, e.field.as_str()), (8, "log.phase"), "{e}");
+    let missing = format!("{MAPPING}phase = {{ column = \"Zustand\" }}\n");
+    let mapping = parse_mapping("map.toml", &missing).unwrap();
+    let e = parse_csv_log("rig.csv", text, Some(&mapping)).unwrap_err();
+    assert_eq!(
+        (e.file.as_str(), e.line, e.field.as_str()),
+        ("rig.csv", 1, "log.phase"),
+        "{e}"
+    );
 }
 
 #[test]

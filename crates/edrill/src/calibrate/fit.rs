@@ -208,6 +208,38 @@ impl ParameterKind {
         }
     }
 
+    /// The range a physical value of the cut's and the wall's parameters lies in, SI; `None`
+    /// for the pump's and the drives' (checked where they are fitted). `μ·β`: 0.02 to 0.8 (HDD
+    /// borehole friction factors 0.21-0.40, water-based fluid 0.25-0.40, with `β ≤ 1`; twice the
+    /// highest before a warning); SE and SE/η: 1 kPa (a very soft clay's q_u is 25 kPa) to
+    /// 1 GPa (strong rock, 50-100 MPa, over a bit efficiency of 0.1); η: 0.01 to 1.
+    pub fn physical_range(&self) -> Option<(f64, f64)> {
+        match self {
+            ParameterKind::WallFriction => Some((0.02, 0.8)),
+            ParameterKind::SpecificEnergyOverEfficiency { .. }
+            | ParameterKind::SpecificEnergy { .. } => Some((1e3, 1e9)),
+            ParameterKind::Efficiency | ParameterKind::PointEfficiency { .. } => Some((0.01, 1.0)),
+            _ => None,
+        }
+    }
+
+    /// `name = value unit` for messages (`mu_beta = -1.110`, `se_over_eta[0] = 1.028e8 Pa`).
+    pub fn show(&self, value: f64) -> String {
+        let unit = match self.unit() {
+            "1" => String::new(),
+            u => format!(" {u}"),
+        };
+        format!("{} = {}{unit}", self.name(), number(value))
+    }
+
+    /// Whether `value` lies in its [`physical_range`](Self::physical_range) (or it has none).
+    pub fn is_physical(&self, value: f64) -> bool {
+        value.is_finite()
+            && self
+                .physical_range()
+                .is_none_or(|(lo, hi)| (lo..=hi).contains(&value))
+    }
+
     /// The SI unit of its value: `1`, `Pa`, `Pa/m` or `Pa s`.
     pub fn unit(&self) -> &'static str {
         match self {
@@ -222,6 +254,16 @@ impl ParameterKind {
             ParameterKind::PressurePerMetre => "Pa/m",
             ParameterKind::PlasticViscosity => "Pa s",
         }
+    }
+}
+
+/// A number for messages: four decimals, or four significant digits with an exponent when it
+/// is very small or large.
+fn number(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e5).contains(&x.abs()) {
+        format!("{x:.4}")
+    } else {
+        format!("{x:.3e}")
     }
 }
 
@@ -630,6 +672,56 @@ pub fn calibrate(
     input: &CalibrationInput<'_>,
     options: &FitOptions,
 ) -> Result<Calibration, CalibrationError> {
+    let mut c = fit_once(log, input, options)?;
+    if options.boundaries.is_some() {
+        return Ok(c);
+    }
+    // Layers found on the apparent SE whose fitted values lie closer than the least contrast
+    // are one layer: the closest pair is merged and the fit run again on the boundaries left.
+    let mut merged = 0;
+    loop {
+        let values: Vec<f64> = (c.parameters.iter())
+            .filter(|p| {
+                matches!(
+                    p.kind,
+                    ParameterKind::SpecificEnergy { .. }
+                        | ParameterKind::SpecificEnergyOverEfficiency { .. }
+                )
+            })
+            .map(|p| p.value)
+            .collect();
+        let closest = (values.windows(2).enumerate())
+            .map(|(k, w)| (k, (w[1] - w[0]).abs() / w[0].abs().max(w[1].abs())))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((k, _)) = closest.filter(|(_, d)| *d < options.min_layer_contrast) else {
+            break;
+        };
+        let mut boundaries = c.layers.boundaries.clone();
+        boundaries.remove(k);
+        merged += 1;
+        let again = FitOptions {
+            boundaries: Some(boundaries),
+            ..options.clone()
+        };
+        c = fit_once(log, input, &again)?;
+    }
+    if merged > 0 {
+        c.warnings.push(format!(
+            "{merged} layer boundar{} found on the apparent SE merged: the fitted SE of its \
+             neighbours differed by less than {:.0} %",
+            if merged == 1 { "y" } else { "ies" },
+            100.0 * options.min_layer_contrast
+        ));
+    }
+    Ok(c)
+}
+
+/// One fit of `calibrate`, on the layers `options` gives or finds.
+fn fit_once(
+    log: &DriveLog,
+    input: &CalibrationInput<'_>,
+    options: &FitOptions,
+) -> Result<Calibration, CalibrationError> {
     let area = input.face.area()?;
     if !(input.thrust >= 0.0 && input.thrust.is_finite()) {
         return Err(CalibrationError::BadInput(format!(
@@ -1004,14 +1096,16 @@ pub fn calibrate(
             }
         }
     }
-    if parameters
-        .iter()
-        .any(|p| p.kind != ParameterKind::WallFriction && p.value <= 0.0)
-    {
-        warnings.push(
-            "a fitted specific energy or efficiency is not positive: the log does not follow the model (is it one pass, pilot or ream, at the set thrust?)"
-                .to_string(),
-        );
+    for p in parameters.iter().filter(|p| !p.kind.is_physical(p.value)) {
+        let (lo, hi) = p.kind.physical_range().expect("a range");
+        warnings.push(format!(
+            "{} lies outside its physical range [{}, {}]: the log does not follow the model (is \
+             it the pass and tool the scenario says, at the set thrust?); it is not written into \
+             a scenario",
+            p.kind.show(p.value),
+            number(lo),
+            number(hi)
+        ));
     }
     let residuals = {
         let mut out: Vec<Residual> = Vec::new();

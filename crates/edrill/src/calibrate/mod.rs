@@ -60,6 +60,7 @@
 pub mod drives;
 pub mod fit;
 pub mod layers;
+pub mod passes;
 pub mod segment;
 pub mod synthetic;
 
@@ -74,6 +75,7 @@ pub use fit::{
     FitOptions, Parameter, ParameterKind, Residual, bootstrap, calibrate,
 };
 pub use layers::{ChangePoints, Layer, find_layers, one_soil};
+pub use passes::{LogPass, PassKind, Travel, split_passes};
 pub use segment::{OperatingPoint, SampleKind, Segmentation, Segmenter, operating_points, segment};
 
 /// A drive log in SI, one entry per sample in each channel, in time order. A value that was not
@@ -105,6 +107,9 @@ pub struct DriveLog {
     pub mast_power: Option<Vec<f64>>,
     /// Electrical power of the pump drive, W.
     pub pump_power: Option<Vec<f64>>,
+    /// Each sample's phase label (`pilot-bore`, `reaming`, `tool-change`, …), where the log
+    /// has them: a whole job's log is split into its passes by them ([`passes`]).
+    pub phase: Option<Vec<String>>,
 }
 
 impl DriveLog {
@@ -123,6 +128,15 @@ impl DriveLog {
         let keep: Vec<usize> = (0..self.len())
             .filter(|&i| self.time[i] >= from && self.time[i] < until)
             .collect();
+        self.samples(&keep)
+    }
+
+    /// The samples of `pass` ([`passes::split_passes`]).
+    pub fn pass(&self, pass: &passes::LogPass) -> DriveLog {
+        self.samples(&(pass.start..pass.end.min(self.len())).collect::<Vec<_>>())
+    }
+
+    fn samples(&self, keep: &[usize]) -> DriveLog {
         let pick = |v: &Vec<f64>| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
         let pick_opt = |v: &Option<Vec<f64>>| v.as_ref().map(pick);
         DriveLog {
@@ -138,6 +152,7 @@ impl DriveLog {
             rotary_power: pick_opt(&self.rotary_power),
             mast_power: pick_opt(&self.mast_power),
             pump_power: pick_opt(&self.pump_power),
+            phase: (self.phase.as_ref()).map(|v| keep.iter().map(|&i| v[i].clone()).collect()),
         }
     }
 

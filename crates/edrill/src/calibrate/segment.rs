@@ -5,7 +5,9 @@
 //! when it turns, moves and the tool is beyond the farthest position reached so far in the
 //! direction of the log's pass (`new_ground` past it): deeper for a pilot (pushed in, `s` grows),
 //! nearer the rig for a ream (pulled, `s` falls). The pass is the direction of the tool's net
-//! travel over the log. A string turning slower than `min_off_bottom_speed` in place is still
+//! travel over the log's working samples (turning and moving), from the first of them: samples
+//! before it (a tool change, logged at some other position) neither set the direction nor the
+//! ground reached. A string turning slower than `min_off_bottom_speed` in place is still
 //! (a joint made up or broken out in the vise). The pump's steady states are the runs where flow
 //! and pressure stay within a band. The operating points are the set points (advance speed,
 //! rotary speed) the cutting samples cluster at ([`operating_points`]). Left out: any use of the
@@ -107,13 +109,20 @@ impl Segmentation {
 pub fn segment(log: &DriveLog, how: &Segmenter) -> Segmentation {
     let v = log.axial_speed();
     let n = log.len();
-    let first = log.tool_position.iter().copied().find(|s| s.is_finite());
-    let last = log
-        .tool_position
-        .iter()
-        .rev()
-        .copied()
-        .find(|s| s.is_finite());
+    let works = |i: &usize| {
+        let (s, w) = (log.tool_position[*i], log.rotary_speed[*i]);
+        s.is_finite()
+            && v[*i].is_finite()
+            && w > how.min_rotary_speed
+            && v[*i].abs() > how.min_axial_speed
+    };
+    let at = |i: usize| log.tool_position[i];
+    let finite = |s: &f64| s.is_finite();
+    let start = (0..n).find(works).unwrap_or(0);
+    let first =
+        ((0..n).find(works).map(at)).or_else(|| log.tool_position.iter().copied().find(finite));
+    let last = ((0..n).rev().find(works).map(at))
+        .or_else(|| log.tool_position.iter().rev().copied().find(finite));
     let pulling = matches!((first, last), (Some(a), Some(b)) if b < a);
     let mut reached = first.unwrap_or(0.0);
     let mut kinds = Vec::with_capacity(n);
@@ -139,10 +148,12 @@ pub fn segment(log: &DriveLog, how: &Segmenter) -> Segmentation {
             (true, false) if w > how.min_off_bottom_speed => SampleKind::OffBottomRotation,
             (_, false) => SampleKind::Still,
         };
-        if pulling {
-            reached = reached.min(s);
-        } else {
-            reached = reached.max(s);
+        if i >= start {
+            reached = if pulling {
+                reached.min(s)
+            } else {
+                reached.max(s)
+            };
         }
         kinds.push(kind);
     }
