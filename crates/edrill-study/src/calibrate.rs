@@ -303,6 +303,10 @@ pub struct CalibrationReport {
     pub torque_noise_nm: f64,
     /// Noise of the rig force from the residuals, N.
     pub force_noise_n: f64,
+    /// Lag-one autocorrelation of the torque's noise, whitened in the fit (0: independent).
+    pub torque_noise_autocorrelation: f64,
+    /// Lag-one autocorrelation of the force's noise.
+    pub force_noise_autocorrelation: f64,
     /// Noise of the pump pressure from the pump law's residuals, Pa.
     pub pressure_noise_pa: Option<f64>,
     /// The weighted residual variance s².
@@ -361,6 +365,8 @@ fn report(
         pump_steady_states: seg.pump_steady.len(),
         torque_noise_nm: c.torque_noise,
         force_noise_n: c.force_noise,
+        torque_noise_autocorrelation: c.noise_autocorrelation.0,
+        force_noise_autocorrelation: c.noise_autocorrelation.1,
         pressure_noise_pa: d.pressure_noise,
         residual_variance: c.residual_variance,
         degrees_of_freedom: c.degrees_of_freedom,

@@ -314,6 +314,14 @@ pub fn run(args: &Args) -> Result<()> {
         r.residual_variance,
         r.degrees_of_freedom
     )?;
+    if r.torque_noise_autocorrelation > 0.0 || r.force_noise_autocorrelation > 0.0 {
+        writeln!(
+            out,
+            "  serially correlated noise (lag-one autocorrelation: torque {:.2}, force {:.2}), \
+             whitened in the fit",
+            r.torque_noise_autocorrelation, r.force_noise_autocorrelation
+        )?;
+    }
     writeln!(out)?;
     writeln!(
         out,

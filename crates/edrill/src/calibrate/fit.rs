@@ -87,11 +87,15 @@ pub struct FitOptions {
     /// Fewest cutting samples of an operating point whose η_tool is fitted (fewer: its samples
     /// are left out, with a warning).
     pub min_point_samples: usize,
+    /// Whether each channel's noise may be serially correlated: its lag-one autocorrelation is
+    /// estimated from a first fit's residuals and whitened in the final fit (AR(1),
+    /// Prais–Winsten), so that the intervals hold for a log's autocorrelated noise.
+    pub serial_correlation: bool,
 }
 
 impl Default for FitOptions {
-    /// Default segmenter, noise estimated, layers found (at least 8 samples each, at most 8,
-    /// 5 % apart), operating points of at least 8 samples.
+    /// Default segmenter, noise estimated with its serial correlation, layers found (at least
+    /// 8 samples each, at most 8, 5 % apart), operating points of at least 8 samples.
     fn default() -> Self {
         Self {
             segmenter: Segmenter::default(),
@@ -102,6 +106,7 @@ impl Default for FitOptions {
             min_layer_contrast: 0.05,
             max_iterations: 50,
             min_point_samples: 8,
+            serial_correlation: true,
         }
     }
 }
@@ -257,6 +262,27 @@ impl ParameterKind {
     }
 }
 
+/// Lag-one autocorrelation of one channel's residuals `r` (rows of `rows`), over its pairs of
+/// consecutive samples, in [0, 0.99]; 0 with fewer than 20 pairs.
+fn lag_one(rows: &[Row], r: &[f64], torque: bool) -> f64 {
+    let mut last: Option<(usize, f64)> = None;
+    let (mut num, mut den, mut pairs) = (0.0, 0.0, 0);
+    for (row, &e) in rows.iter().zip(r).filter(|(row, _)| row.torque == torque) {
+        den += e * e;
+        if let Some((s, prev)) = last
+            && row.sample == s + 1
+        {
+            num += e * prev;
+            pairs += 1;
+        }
+        last = Some((row.sample, e));
+    }
+    if pairs < 20 || !(den > 0.0) {
+        return 0.0;
+    }
+    (num / den).clamp(0.0, 0.99)
+}
+
 /// A number for messages: four decimals, or four significant digits with an exponent when it
 /// is very small or large.
 fn number(x: f64) -> String {
@@ -342,6 +368,8 @@ pub struct Calibration {
     pub torque_noise: f64,
     /// Noise of the rig force, N.
     pub force_noise: f64,
+    /// Lag-one autocorrelation of the torque's and the force's noise, whitened in the fit.
+    pub noise_autocorrelation: (f64, f64),
     /// Weighted residual variance `s²` (≈ 1 when the noise is right).
     pub residual_variance: f64,
     /// Measurements less parameters.
@@ -431,6 +459,9 @@ struct Model<'a> {
     /// Physical parameter = scaled · scale.
     scale: Vec<f64>,
     sigma: (f64, f64),
+    /// Lag-one autocorrelation of each channel's noise (torque, force), whitened in the
+    /// residuals; 0 for independent noise.
+    rho: (f64, f64),
 }
 
 impl Model<'_> {
@@ -490,7 +521,38 @@ impl Model<'_> {
         x.iter().zip(&self.scale).map(|(a, s)| a * s).collect()
     }
 
+    /// The weighted residuals, each channel's whitened for its AR(1) noise (Prais–Winsten over
+    /// the sample index: `(e_t − ρᵏ·e_{t−k})/√(1 − ρ²ᵏ)` on a gap of `k` samples, the first
+    /// kept), so that they are independent with unit variance.
     fn residuals(&self, x: &[f64]) -> Vec<f64> {
+        let raw = self.raw_residuals(x);
+        if self.rho == (0.0, 0.0) {
+            return raw;
+        }
+        let mut last: [Option<usize>; 2] = [None, None];
+        (self.rows.iter().enumerate())
+            .map(|(k, r)| {
+                let (c, rho) = if r.torque {
+                    (0, self.rho.0)
+                } else {
+                    (1, self.rho.1)
+                };
+                let w = match last[c] {
+                    Some(q) if rho > 0.0 => {
+                        let lag = (r.sample - self.rows[q].sample).min(i32::MAX as usize);
+                        let rk = rho.powi(lag as i32);
+                        (raw[k] - rk * raw[q]) / (1.0 - rk * rk).sqrt()
+                    }
+                    _ => raw[k],
+                };
+                last[c] = Some(k);
+                w
+            })
+            .collect()
+    }
+
+    /// The weighted residuals, logged − modelled over σ, row by row.
+    fn raw_residuals(&self, x: &[f64]) -> Vec<f64> {
         let p = self.physical(x);
         let mut last: Option<(usize, (f64, f64, f64))> = None;
         self.rows
@@ -782,6 +844,7 @@ fn fit_once(
         mode: Mode::FrictionOnly,
         scale: Vec::new(),
         sigma: options.noise.unwrap_or((1.0, 1.0)),
+        rho: (0.0, 0.0),
     };
     let mut warnings = Vec::new();
     // 1. μ·β from the friction-only samples, as the start.
@@ -1039,11 +1102,15 @@ fn fit_once(
             parameters: n_par,
         });
     }
-    // 5. Unweighted (or noise-weighted) fit, noise per channel from its residuals, refit.
+    // 5. Unweighted (or noise-weighted) fit; noise per channel and its lag-one
+    // autocorrelation from its residuals; refit, weighted and whitened.
     let (mut p, mut m) = solve(model, &p0, options.max_iterations)?;
+    let scale = m.scale.clone();
+    let r = m.raw_residuals(&p.iter().zip(&scale).map(|(a, s)| a / s).collect::<Vec<_>>());
+    if options.serial_correlation {
+        m.rho = (lag_one(&m.rows, &r, true), lag_one(&m.rows, &r, false));
+    }
     if options.noise.is_none() {
-        let scale = m.scale.clone();
-        let r = m.residuals(&p.iter().zip(&scale).map(|(a, s)| a / s).collect::<Vec<_>>());
         let n = r.len() as f64;
         let dof_share = 1.0 - n_par as f64 / n;
         let channel = |torque: bool| {
@@ -1056,6 +1123,8 @@ fn fit_once(
             (ss / (c as f64 * dof_share)).sqrt().max(1e-12)
         };
         m.sigma = (channel(true) * m.sigma.0, channel(false) * m.sigma.1);
+    }
+    if options.noise.is_none() || m.rho != (0.0, 0.0) {
         (p, m) = solve(m, &p, options.max_iterations)?;
     }
     // 6. Covariance s²(JᵀWJ)⁻¹ in the physical parameters.
@@ -1125,7 +1194,7 @@ fn fit_once(
         }
         out
     };
-    let sigma = m.sigma;
+    let (sigma, noise_autocorrelation) = (m.sigma, m.rho);
     drop(m);
     let mut calibration = Calibration {
         parameters,
@@ -1135,6 +1204,7 @@ fn fit_once(
         residuals,
         torque_noise: sigma.0,
         force_noise: sigma.1,
+        noise_autocorrelation,
         residual_variance: s2,
         degrees_of_freedom: dof,
         t_quantile: t,
@@ -1173,8 +1243,9 @@ fn quantile(sorted: &[f64], p: f64) -> f64 {
 }
 
 /// Percentile intervals of `fitted`'s parameters from a residual bootstrap (Efron & Tibshirani
-/// 1993, ch. 9): `resamples` logs made of the fitted torque and force plus residuals drawn with
-/// replacement from the same channel, each refitted with the layers and noise weights of
+/// 1993, ch. 9): `resamples` logs made of the fitted torque and force plus the residuals of
+/// whole samples (a torque's and a force's together) drawn in moving blocks (Künsch 1989) of
+/// [`block_length`] samples, so that their serial correlation is kept, each refitted with the layers and noise weights of
 /// `fitted`; seeded by `seed` (ChaCha8). The layer boundaries are held, so the intervals leave out
 /// their uncertainty, as the covariance's do.
 pub fn bootstrap(
@@ -1212,16 +1283,39 @@ pub fn bootstrap(
         CutUnknowns::SpecificEnergyOverEfficiency
     };
     let refit_input = CalibrationInput { unknowns, ..*input };
+    let n = torque_res.len();
+    let rho = fitted
+        .noise_autocorrelation
+        .0
+        .max(fitted.noise_autocorrelation.1);
+    let block = block_length(rho, n);
     residual_bootstrap(&fitted.parameters, resamples, seed, |rng| {
+        use rand::Rng;
         let mut l = log.clone();
-        for r in &fitted.residuals {
-            l.rig_torque[r.sample] = r.fitted_torque + draw(&torque_res, rng);
-            l.rig_force[r.sample] = r.fitted_force + draw(&force_res, rng);
+        let mut k = 0;
+        while k < n {
+            let start = rng.random_range(0..=n - block);
+            for j in start..(start + block).min(start + n - k) {
+                let r = &fitted.residuals[k];
+                l.rig_torque[r.sample] = r.fitted_torque + torque_res[j];
+                l.rig_force[r.sample] = r.fitted_force + force_res[j];
+                k += 1;
+            }
         }
         calibrate(&l, &refit_input, &refit_options)
             .ok()
             .map(|c| c.parameters)
     })
+}
+
+/// The moving block bootstrap's block length for `n` residuals of lag-one autocorrelation
+/// `rho`: Politis & White's (2004) `(2G²/D)^{1/3}·n^{1/3}` for an AR(1) series,
+/// `(6ρ²/(1 − ρ²)²)^{1/3}·n^{1/3}`, at least 1 (independent residuals are drawn one by one) and
+/// at most `n/2`.
+pub fn block_length(rho: f64, n: usize) -> usize {
+    let rho = rho.clamp(0.0, 0.99);
+    let b = (6.0 * rho * rho / (1.0 - rho * rho).powi(2)).cbrt() * (n as f64).cbrt();
+    (b.round() as usize).clamp(1, (n / 2).max(1))
 }
 
 /// A residual drawn with replacement from a non-empty `pool`.

@@ -5,7 +5,10 @@
 //! two-segment point (every admissible split tried, O(n) with prefix sums), and the split is kept
 //! while it lowers the Bayesian information criterion of a Gaussian piecewise-constant model,
 //! `n·ln(RSS/n) + 1.5·k·ln n` with `k = 2` per segment (its mean and its boundary; the factor 1.5
-//! for the scan over every split point). Pieces keep
+//! for the scan over every split point). Neighbouring samples of a log are not independent: `n`
+//! is the effective sample size `n·(1 − ρ)/(1 + ρ)` of an AR(1) series (Bayley & Hammersley
+//! 1946), `ρ` the lag-one autocorrelation of the residuals about the split's layers, so that a
+//! correlated wander is not read as layers. Pieces keep
 //! at least `min_samples` samples, and a split is tried only where the two means differ by more
 //! than `min_contrast` (5 % by default in the fit). A boundary lies midway between the last sample of one piece and
 //! the first of the next. Left out: heteroscedastic weights, trends within a layer.
@@ -99,11 +102,31 @@ pub fn find_layers(
         prefix[i + 1] = (prefix[i].0 + y, prefix[i].1 + y * y);
     }
     let mut cuts: Vec<usize> = vec![0, n];
-    let bic = |cuts: &[usize]| {
+    let bic = |cuts: &[usize], n_eff: f64| {
         let total: f64 = cuts.windows(2).map(|w| rss(&prefix, w[0], w[1])).sum();
         let k = 2.0 * (cuts.len() - 1) as f64;
         // Rounding (1e-12 of the values' scale) is no layer.
-        n as f64 * (total / n as f64).max(1e-24).ln() + PENALTY * k * (n as f64).ln()
+        n_eff * (total / n as f64).max(1e-24).ln() + PENALTY * k * n_eff.ln()
+    };
+    // The effective sample size of the residuals about the layers `cuts`.
+    let effective = |cuts: &[usize]| {
+        let (mut num, mut den) = (0.0, 0.0);
+        for w in cuts.windows(2) {
+            let mean = (prefix[w[1]].0 - prefix[w[0]].0) / (w[1] - w[0]) as f64;
+            let e = |i: usize| (pts[i].1 - mean_value) / scale - mean;
+            for i in w[0]..w[1] {
+                den += e(i) * e(i);
+                if i > w[0] {
+                    num += e(i) * e(i - 1);
+                }
+            }
+        }
+        let rho = if den > 0.0 {
+            (num / den).clamp(0.0, 0.99)
+        } else {
+            0.0
+        };
+        (n as f64 * (1.0 - rho) / (1.0 + rho)).max(2.0)
     };
     while cuts.len() - 1 < max_layers.max(1) {
         let mut best: Option<(f64, usize)> = None;
@@ -135,7 +158,8 @@ pub fn find_layers(
         let mut next = cuts.clone();
         next.push(m);
         next.sort_unstable();
-        if bic(&next) < bic(&cuts) {
+        let n_eff = effective(&next);
+        if bic(&next, n_eff) < bic(&cuts, n_eff) {
             cuts = next;
         } else {
             break;

@@ -26,7 +26,11 @@
 //! linear in `q_k` and smooth in `μ·β`, the starting point comes from the friction-only samples,
 //! and the Jacobian is by central differences (argmin's `Vec` backend has no matrix inverse, so the
 //! solver runs on a small nalgebra newtype, [`fit`]). Each parameter's 95 % interval is
-//! `θ ± t₀.₉₇₅,ₙ₋ₚ·√(s²(JᵀWJ)⁻¹)ᵢᵢ` (Student t, `s²` the weighted residual variance).
+//! `θ ± t₀.₉₇₅,ₙ₋ₚ·√(s²(JᵀWJ)⁻¹)ᵢᵢ` (Student t, `s²` the weighted residual variance). A drive
+//! log's noise is serially correlated (a filtered sensor sampled at 1-10 Hz): each channel's
+//! lag-one autocorrelation ρ is estimated from the first fit's residuals and the final fit
+//! whitens them as AR(1) noise (Prais–Winsten, `(e_t − ρᵏe_{t−k})/√(1 − ρ²ᵏ)` across a gap of
+//! `k` samples), so that the covariance above holds for it (Cochrane & Orcutt 1949's GLS).
 //!
 //! **Identifiability**: under the paper's law the cut depends on `SE/η` only, so SE and η fitted
 //! together without SE given are confounded: the fit detects it from the Jacobian (two columns
@@ -72,7 +76,7 @@ pub use drives::{
 };
 pub use fit::{
     BootstrapInterval, Calibration, CalibrationError, CalibrationInput, CutUnknowns, DriveKind,
-    FitOptions, Parameter, ParameterKind, Residual, bootstrap, calibrate,
+    FitOptions, Parameter, ParameterKind, Residual, block_length, bootstrap, calibrate,
 };
 pub use layers::{ChangePoints, Layer, find_layers, one_soil};
 pub use passes::{LogPass, PassKind, Travel, split_passes};

@@ -246,10 +246,21 @@ pub struct Noise {
 
 /// `log` with Gaussian noise of `noise` on every logged load, from `seed`.
 pub fn noisy(log: &DriveLog, noise: &Noise, seed: u64) -> DriveLog {
+    correlated(log, noise, 0.0, seed)
+}
+
+/// `log` with stationary AR(1) Gaussian noise on every logged load: `e_t = ρ·e_{t−1} +
+/// √(1 − ρ²)·σ·z_t` from sample to sample (σ of `noise`, the lag-one autocorrelation `rho` in
+/// [0, 1)), as a drive's filtered sensor at 1-10 Hz gives; independent noise at `rho = 0`.
+pub fn correlated(log: &DriveLog, noise: &Noise, rho: f64, seed: u64) -> DriveLog {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let innovation = (1.0 - rho * rho).sqrt();
     let mut add = |v: &mut Vec<f64>, sigma: f64| {
-        for x in v.iter_mut() {
-            *x += sigma * gauss(&mut rng);
+        let mut e = 0.0;
+        for (i, x) in v.iter_mut().enumerate() {
+            let z = sigma * gauss(&mut rng);
+            e = if i == 0 { z } else { rho * e + innovation * z };
+            *x += e;
         }
     };
     let mut out = log.clone();

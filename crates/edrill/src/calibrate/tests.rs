@@ -954,3 +954,94 @@ fn a_pump_law_the_log_does_not_follow_is_reported_not_kept() {
             .all(|p| p.value.is_finite() && p.low.is_finite())
     );
 }
+
+/// Coverage of the 95 % intervals (μ·β, the SE/η at 15 m and at 45 m) and the share of logs
+/// with more than the true two layers, over `seeds` logs with AR(1) noise of `rho`.
+fn ar1_coverage(rho: f64, seeds: u64, options: &FitOptions) -> ([usize; 3], usize) {
+    let plan = ream_plan(LENGTH);
+    let g = geometry();
+    let truth = [0.25, 2.0e7 / 0.35, 5.0e7 / 0.35];
+    let noise = synthetic::Noise {
+        torque: NOISE.0,
+        force: NOISE.1,
+        pressure: 0.0,
+        power: 0.0,
+    };
+    let (mut hits, mut extra) = ([0usize; 3], 0);
+    for seed in 0..seeds {
+        let clean = simulate(
+            &plan,
+            &Truth {
+                mu_beta: truth[0],
+                quotient: &two_layer_truth,
+            },
+            (0.0, 0.0),
+            seed,
+        );
+        let log = synthetic::correlated(&clean, &noise, rho, seed);
+        let c = calibrate(
+            &log,
+            &input(&g, CutUnknowns::SpecificEnergyOverEfficiency),
+            options,
+        )
+        .unwrap();
+        extra += usize::from(c.layers.boundaries.len() > 1);
+        let at = |s: f64| 1 + c.layers.layer_at(s);
+        for (k, i) in [0, at(15.0), at(45.0)].into_iter().enumerate() {
+            if c.parameters[i].covers(truth[k]) {
+                hits[k] += 1;
+            }
+        }
+    }
+    (hits, extra)
+}
+
+#[test]
+fn with_ar1_noise_the_intervals_cover_the_truth_in_90_to_98_percent_of_200_seeds() {
+    // AR(1) noise from sample to sample, lag-one autocorrelation 0.5, 0.9 and 0.95 (σ 40 N·m
+    // and 400 N), on the two-layer ream. Whitened in the fit, each 95 % interval holds the truth
+    // in 90 to 98 % of 200 seeds (the binomial s.d. is 1.5 %), and a third layer is found in at
+    // most 5 % of them. Fitted as if independent, the intervals at ρ = 0.9 hold it far less
+    // often (measured below 60 %): the test would catch their loss.
+    let seeds = std::env::var("SEEDS").map_or(200, |v| v.parse().unwrap());
+    for rho in [0.5, 0.9, 0.95] {
+        let (hits, extra) = ar1_coverage(rho, seeds, &FitOptions::default());
+        eprintln!("ρ = {rho}: coverage {hits:?} of {seeds}, extra layers in {extra}");
+        for (k, h) in hits.iter().enumerate() {
+            let share = *h as f64 / seeds as f64;
+            assert!(
+                (0.90..=0.98).contains(&share),
+                "ρ {rho}, parameter {k}: {h} of {seeds}"
+            );
+        }
+        assert!(
+            extra as f64 <= 0.05 * seeds as f64,
+            "ρ {rho}: {extra} extra layers"
+        );
+    }
+    let independent = FitOptions {
+        serial_correlation: false,
+        ..FitOptions::default()
+    };
+    let (hits, _) = ar1_coverage(0.9, seeds.min(50), &independent);
+    eprintln!(
+        "ρ = 0.9 fitted as independent: {hits:?} of {}",
+        seeds.min(50)
+    );
+    assert!(
+        hits.iter()
+            .any(|&h| (h as f64) < 0.6 * seeds.min(50) as f64),
+        "{hits:?}"
+    );
+}
+
+#[test]
+fn the_bootstrap_blocks_grow_with_the_noises_correlation() {
+    // Politis & White's AR(1) plug-in: independent residuals one by one; at ρ = 0.9 and 400
+    // samples (6·0.81/0.0361)^{1/3}·400^{1/3} = 5.13·7.37 = 37.8, so 38; at most half the log.
+    assert_eq!(block_length(0.0, 400), 1);
+    assert_eq!(block_length(0.9, 400), 38);
+    assert!(block_length(0.5, 400) < block_length(0.9, 400));
+    assert_eq!(block_length(0.99, 20), 10);
+    assert_eq!(block_length(0.9, 1), 1);
+}
