@@ -138,3 +138,72 @@ fn run_warns_of_each_phase_below_the_required_frac_out_factor() {
     assert!(warned(min * 0.999).is_empty());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_bore_as_drilled_is_checked_from_the_locators_rod_log() {
+    // The pilot of the crossing example read rod by rod: the plan's own pitches (to 0.1 %, as
+    // a locator shows them) give back the plan; a driller who steered rods 15-22 four percent
+    // steeper and rods 23-30 four percent shallower drilled a bore that is deeper (by about
+    // 8 · 3 m · 4 % ≈ 0.9 m) and bent tighter. Its pullback is F1962's on the drilled profile,
+    // the pipe bent at the drilled bore's tightest bend.
+    let dir = std::env::temp_dir().join(format!("edrill-as-built-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan = json(&["plan", "--json", CROSSING]);
+    let rods = plan["rods"].as_array().unwrap();
+    let log = |name: &str, shift: &dyn Fn(usize) -> f64| {
+        let mut text = String::from("rod,pitch_percent\n");
+        for r in rods {
+            let k = r["rod"].as_u64().unwrap() as usize;
+            let p = r["pitch_percent"].as_f64().unwrap() + shift(k);
+            text += &format!("{k},{p:.1}\n");
+        }
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.display().to_string()
+    };
+    let true_log = log("true.csv", &|_| 0.0);
+    let steered = log("steered.csv", &|k| match k {
+        15..=22 => 4.0,
+        23..=30 => -4.0,
+        _ => 0.0,
+    });
+    let planned = json(&["pullback", "--json", CROSSING]);
+    let peak = |v: &serde_json::Value| v["peak_pull_n"].as_f64().unwrap();
+    // On the plan's own readings: within 0.1 m of the plan everywhere, and F1962's pull within
+    // 1 % of the plan's (the 3 m rods resolve its tangent points to a rod).
+    let v = json(&["plan", "--json", CROSSING, "--as-built", &true_log]);
+    let b = &v["as_built"];
+    assert_eq!(b["rods"].as_u64().unwrap() as usize, rods.len());
+    assert!(b["max_depth_offset_m"].as_f64().unwrap().abs() < 0.1, "{b}");
+    let same = json(&["pullback", "--json", CROSSING, "--as-built", &true_log]);
+    assert!((peak(&same) / peak(&planned) - 1.0).abs() < 0.01);
+    // Steered: about 0.9 m deeper at rod 22 (0.8 to 1.0 m), a bend tighter than the plan's
+    // 150 m (the rods that steer back bend past the rods' own limit: the plan fails, exit 1),
+    // and the pull on the drilled bore.
+    let out = edrill(&["plan", "--json", CROSSING, "--as-built", &steered]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        v["findings"].to_string().contains("rods 15, 23, 31"),
+        "{}",
+        v["findings"]
+    );
+    let b = &v["as_built"];
+    let at_22 = b["deviations"][21]["depth_offset_m"].as_f64().unwrap();
+    assert!((0.8..1.0).contains(&at_22), "{at_22}");
+    let tightest = b["tightest_bend_m"].as_f64().unwrap();
+    assert!(tightest < 140.0, "{tightest}");
+    let drilled = json(&["pullback", "--json", CROSSING, "--as-built", &steered]);
+    assert!((drilled["bend_radius_m"].as_f64().unwrap() - tightest).abs() < 1e-9);
+    assert_ne!(peak(&drilled), peak(&planned));
+    // The plan's rod table is the drilled bore's: rod 22 deeper than planned.
+    let planned_22 = rods[21]["depth_m"].as_f64().unwrap();
+    assert!((v["rods"][21]["depth_m"].as_f64().unwrap() - planned_22 - at_22).abs() < 1e-6);
+    // A bad rod log is refused at its line and field.
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "rod,pitch_percent\n1,20\n3,19\n").unwrap();
+    let out = edrill(&["pullback", CROSSING, "--as-built", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.csv:3: field `rod`"), "{err}");
+}

@@ -39,6 +39,7 @@ pub mod power;
 mod product_pipe;
 mod raw;
 mod resolve;
+pub mod rodlog;
 mod scenario;
 pub mod sweep;
 mod text;

@@ -17,6 +17,7 @@
 
 #![deny(missing_docs)]
 
+pub mod as_built;
 pub mod battery;
 pub mod calibrate;
 pub mod check;

@@ -30,6 +30,10 @@ pub struct PlanReport {
     /// The rows and clearances.
     #[serde(flatten)]
     pub plan: Plan,
+    /// With `--as-built`: the drilled bore against the plan (the rows above are the drilled
+    /// bore's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub as_built: Option<crate::as_built::AsBuiltReport>,
 }
 
 impl Study {
@@ -47,6 +51,7 @@ impl Study {
             clearances_short: result.clearances.iter().filter(|c| c.short).count(),
             warnings: self.warnings.clone(),
             plan: result,
+            as_built: None,
             verdict: crate::check::Verdict::Pass,
             findings: vec![],
         };

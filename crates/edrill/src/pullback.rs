@@ -62,7 +62,7 @@
 //!
 //! [`HddDesign`]: crate::bore::HddDesign
 
-use crate::bore::HddDesign;
+use crate::bore::{HddDesign, Station};
 use crate::units::GRAVITY;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -138,6 +138,46 @@ impl PullbackGeometry {
             pipe_side_length: sol.exit_tangent + sol.exit_bend,
             level_length: sol.horizontal_run,
             rig_side_length: sol.entry_bend + sol.entry_tangent,
+        })
+    }
+
+    /// F1962's idealised profile of any bore, rig side first (an as-built one): L₄ runs from
+    /// the entry to the first station where the bore stops descending, β its steepest descent
+    /// there; L₂ from the last station that does not rise to the exit, α its steepest rise
+    /// there; L₃ the rest (none where the two meet); H the deepest station's depth. A design's path gives back
+    /// [`from_design`](Self::from_design)'s.
+    pub fn from_stations(stations: &[Station], surface_length: f64) -> Result<Self, PullbackError> {
+        let refuse = |why: &str| Err(PullbackError::Design(why.to_string()));
+        let (Some(first), Some(last)) = (stations.first(), stations.last()) else {
+            return refuse("a bore of no station");
+        };
+        let down = stations.iter().position(|st| st.inclination <= 0.0);
+        let up = stations.iter().rposition(|st| st.inclination >= 0.0);
+        let (Some(down), Some(up)) = (down, up) else {
+            return refuse("the bore neither levels out nor rises to its exit");
+        };
+        let steepest = |range: &[Station], sign: f64| {
+            range
+                .iter()
+                .map(|st| sign * st.inclination)
+                .fold(0.0, f64::max)
+        };
+        let beta = steepest(&stations[..=down], 1.0);
+        let alpha = steepest(&stations[up..], -1.0);
+        if !(beta > 0.0 && alpha > 0.0) {
+            return refuse("F1962 needs a bore that descends from its entry and rises to its exit");
+        }
+        let length = last.s - first.s;
+        let rig_side = stations[down].s - first.s;
+        let pipe_side = (last.s - stations[up].s).min(length - rig_side);
+        Ok(Self {
+            pipe_side_angle: alpha,
+            rig_side_angle: beta,
+            depth: stations.iter().map(|st| st.z).fold(0.0, f64::max),
+            surface_length,
+            pipe_side_length: pipe_side,
+            level_length: (length - rig_side - pipe_side).max(0.0),
+            rig_side_length: rig_side,
         })
     }
 
@@ -847,6 +887,45 @@ mod tests {
         let mut input = hand_input();
         input.geometry = g;
         assert!(Pullback::new(input).is_ok());
+    }
+
+    #[test]
+    fn a_designs_stations_give_back_its_geometry_and_a_deviated_bore_its_own() {
+        // The design's path cut into 1 m stations (its tangent points among them): the same
+        // angles, depth and side lengths as from the design itself (1e-9, rounding).
+        let design = HddDesign::reference_crossing();
+        let stations = design.path().unwrap().stations(1.0, f64::INFINITY).unwrap();
+        let (a, b) = (
+            PullbackGeometry::from_design(&design, 15.0).unwrap(),
+            PullbackGeometry::from_stations(&stations, 15.0).unwrap(),
+        );
+        for (x, y) in [
+            (a.pipe_side_angle, b.pipe_side_angle),
+            (a.rig_side_angle, b.rig_side_angle),
+            (a.depth, b.depth),
+            (a.pipe_side_length, b.pipe_side_length),
+            (a.level_length, b.level_length),
+            (a.rig_side_length, b.rig_side_length),
+        ] {
+            assert_relative_eq!(x, y, max_relative = 1e-9, epsilon = 1e-9);
+        }
+        // A bore 2 m deeper mid-way: its deepest station sets H.
+        let dipped: Vec<Station> = (stations.iter())
+            .map(|st| Station {
+                z: st.z + 2.0 * (std::f64::consts::PI * st.s / stations.last().unwrap().s).sin(),
+                ..*st
+            })
+            .collect();
+        let c = PullbackGeometry::from_stations(&dipped, 15.0).unwrap();
+        assert!(c.depth > a.depth + 1.9, "{c:?}");
+        // No descent: refused.
+        let flat: Vec<Station> = (stations.iter())
+            .map(|st| Station {
+                inclination: 0.0,
+                ..*st
+            })
+            .collect();
+        assert!(PullbackGeometry::from_stations(&flat, 15.0).is_err());
     }
 
     #[test]

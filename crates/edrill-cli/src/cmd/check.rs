@@ -25,11 +25,15 @@ pub struct Args {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+    /// The locator's rod log: check the bore as it was drilled (see `edrill plan --help`).
+    #[arg(long, value_name = "LOG")]
+    pub as_built: Option<PathBuf>,
 }
 
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
     let study = edrill_study::Study::load(&args.file)?;
+    let (study, _) = super::as_built(study, args.as_built.as_deref())?;
     let report = study.check(&mut super::Bar::new(args.quiet, "job"))?;
     if args.json {
         print_json(&report)?;

@@ -15,6 +15,10 @@ use std::path::PathBuf;
 pub struct Args {
     /// Scenario file (TOML) with `[[soil.layers]]`; default: the embedded `crossing` example.
     pub file: Option<PathBuf>,
+    /// The locator's rod log (CSV: pitch_percent or pitch_deg per rod, optionally rod,
+    /// length_m, depth_m, azimuth_deg): check the bore as it was drilled.
+    #[arg(long, value_name = "LOG")]
+    pub as_built: Option<PathBuf>,
     #[command(flatten)]
     pub out: crate::output::Outputs,
 }
@@ -53,6 +57,7 @@ pub fn figure(report: &FracOutReport) -> Figure {
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
     let study = super::study_or(args.file.as_deref(), "crossing")?;
+    let (study, _) = super::as_built(study, args.as_built.as_deref())?;
     let s = study.scenario();
     let report = study.frac_out()?;
     let result = &report.result;

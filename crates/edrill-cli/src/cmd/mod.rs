@@ -125,6 +125,25 @@ pub fn study(file: Option<&Path>) -> Result<Study> {
     Ok(study)
 }
 
+/// The study as built from the locator's rod log `log` (`--as-built`), with the drilled bore
+/// against the plan; the study itself without a log.
+pub fn as_built(
+    study: Study,
+    log: Option<&Path>,
+) -> Result<(Study, Option<edrill_study::as_built::AsBuiltReport>)> {
+    let Some(log) = log else {
+        return Ok((study, None));
+    };
+    let rod = study.scenario().string.rods().rod_length;
+    let readings = edrill_scenario::rodlog::load(log, rod)?;
+    let (built, report) = study.as_built(&readings, &log.display().to_string())?;
+    eprintln!(
+        "note: the bore is the one drilled, from {}'s {} rods ({:.1} m against the plan's {:.1} m)",
+        report.log, report.rods, report.drilled_length_m, report.planned_length_m
+    );
+    Ok((built, Some(report)))
+}
+
 /// The embedded example `path` names, where no such file exists (`--scenario reference`).
 pub fn embedded(path: &Path) -> Option<&'static edrill_scenario::Example> {
     let name = path.to_str()?;

@@ -15,6 +15,10 @@ use std::path::PathBuf;
 pub struct Args {
     /// Scenario file (TOML); default: the embedded reference job.
     pub file: Option<PathBuf>,
+    /// The locator's rod log (CSV: pitch_percent or pitch_deg per rod, optionally rod,
+    /// length_m, depth_m, azimuth_deg): check the bore as it was drilled.
+    #[arg(long, value_name = "LOG")]
+    pub as_built: Option<PathBuf>,
     #[command(flatten)]
     pub out: crate::output::Outputs,
 }
@@ -121,9 +125,11 @@ pub fn profile_figure(s: &edrill_scenario::Scenario, report: &PlanReport) -> Fig
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
     let study = super::study(args.file.as_deref())?;
+    let (study, as_built) = super::as_built(study, args.as_built.as_deref())?;
     let s = study.scenario();
     let input = s.plan_input();
-    let report = study.plan()?;
+    let mut report = study.plan()?;
+    report.as_built = as_built;
     let result = &report.plan;
     if let Some(path) = &args.out.csv {
         write_csv(path, &result.rods)?;
@@ -180,6 +186,56 @@ pub fn run(args: &Args) -> Result<()> {
             "  {name}: clearance {clearance_m:.2} m at s = {s_m:.1} m (required \
              {required_clearance_m:.2} m){}",
             if *short { "  SHORT" } else { "" }
+        )?;
+    }
+    if let Some(b) = &report.as_built {
+        writeln!(
+            out,
+            "\nAs built ({}, {} rods, {:.1} m drilled against {:.1} m planned): the rows above are \
+             the drilled bore's; against the plan at each rod's end",
+            b.log, b.rods, b.drilled_length_m, b.planned_length_m
+        )?;
+        writeln!(
+            out,
+            "  {:>4} {:>9} {:>10} {:>8} {:>9} {:>10} {:>10} {:>9} {:>10}",
+            "rod",
+            "s [m]",
+            "pitch [%]",
+            "depth",
+            "planned",
+            "Δ depth",
+            "Δ dist",
+            "lateral",
+            "R [m]"
+        )?;
+        for d in &b.deviations {
+            let radius = d.bend_radius_m.map_or("—".into(), |r| format!("{r:.0}"));
+            writeln!(
+                out,
+                "  {:>4} {:>9.2} {:>10.2} {:>8.2} {:>9.2} {:>+10.2} {:>+10.2} {:>9.2} {radius:>10}",
+                d.rod,
+                d.s_m,
+                d.pitch_percent,
+                d.depth_m,
+                d.planned_depth_m,
+                d.depth_offset_m,
+                d.horizontal_offset_m,
+                d.lateral_offset_m
+            )?;
+        }
+        let pipe = b
+            .pipe_min_bend_radius_m
+            .map_or(String::new(), |r| format!(", the pipe's {r:.0} m"));
+        writeln!(
+            out,
+            "  largest depth deviation {:+.2} m, lateral {:.2} m; tightest bend over {} rods {} \
+             (the rods allow {:.0} m{pipe})",
+            b.max_depth_offset_m,
+            b.max_lateral_offset_m,
+            b.bend_span_rods,
+            b.tightest_bend_m
+                .map_or("none".into(), |r| format!("{r:.0} m")),
+            b.rods_min_bend_radius_m
         )?;
     }
     super::conclude(Some(&mut out), report.verdict, &report.findings, false)

@@ -14,6 +14,7 @@
 //! Left out: the entry point's own elevation (the entry is the origin), tolerance ellipses of
 //! surveys, and bends that reverse more than 180°.
 
+pub mod as_built;
 mod design;
 pub mod locator;
 pub mod plan;
