@@ -168,6 +168,9 @@ const UNIT_ALIASES: &[(&str, &str)] = &[
     ("hrs", "h"),
     ("n", "N"),
     ("kn", "kN"),
+    // Drilling logs' weight on bit and hook load: kilo-kilogram-force, a tonne-force.
+    ("kkgf", "tf"),
+    ("klbs", "klbf"),
     ("nm", "N m"),
     ("knm", "kN m"),
     ("ftlbf", "ft lbf"),

@@ -403,3 +403,28 @@ fn las_refusals_are_located() {
     let e = las_refused(&LAS_WRAPPED.replace("2.7 11.0 -999.25", "2.7 11.0"));
     assert!(e.message.contains("whole samples"), "{e}");
 }
+
+#[test]
+fn drilling_log_units_are_read() {
+    // kN.m, kkgf (a tonne-force, 9806.65 N), m/h, kPa and L/min, as drilling logs write them
+    // (relative 1e-15: one multiplication each).
+    let text = "t_s,tool_position_m,rotary_speed_rpm,rig_torque_kn.m,rig_force_kkgf,axial_speed_m_per_h,pump_pressure_kpa,flow_l_per_min\n0,10,60,1.5,2,18,3000,300\n";
+    let log = parse_csv_log("log.csv", text, None).unwrap();
+    assert_relative_eq!(log.rig_torque[0], 1500.0, max_relative = 1e-15);
+    assert_relative_eq!(log.rig_force[0], 2.0 * 9806.65, max_relative = 1e-15);
+    assert_relative_eq!(
+        log.axial_speed.as_ref().unwrap()[0],
+        18.0 / 3600.0,
+        max_relative = 1e-15
+    );
+    assert_relative_eq!(
+        log.pump_pressure.as_ref().unwrap()[0],
+        3e6,
+        max_relative = 1e-15
+    );
+    assert_relative_eq!(
+        log.flow.as_ref().unwrap()[0],
+        0.3 / 60.0,
+        max_relative = 1e-15
+    );
+}

@@ -552,25 +552,22 @@ impl Model<'_> {
     }
 
     /// The weighted residuals, logged − modelled over σ, row by row.
+    /// Each sample's loads once (its rows are consecutive), the samples on every core (rayon,
+    /// in order).
     fn raw_residuals(&self, x: &[f64]) -> Vec<f64> {
+        use rayon::prelude::*;
         let p = self.physical(x);
-        let mut last: Option<(usize, (f64, f64, f64))> = None;
         self.rows
-            .iter()
-            .map(|r| {
-                let l = match last {
-                    Some((i, l)) if i == r.sample => l,
-                    _ => {
-                        let l = self.loads(&p, r.sample);
-                        last = Some((r.sample, l));
-                        l
+            .par_chunk_by(|a, b| a.sample == b.sample)
+            .flat_map_iter(|rows| {
+                let l = self.loads(&p, rows[0].sample);
+                rows.iter().map(move |r| {
+                    if r.torque {
+                        (self.log.rig_torque[r.sample] - l.0) / self.sigma.0
+                    } else {
+                        (self.log.rig_force[r.sample] - l.1) / self.sigma.1
                     }
-                };
-                if r.torque {
-                    (self.log.rig_torque[r.sample] - l.0) / self.sigma.0
-                } else {
-                    (self.log.rig_force[r.sample] - l.1) / self.sigma.1
-                }
+                })
             })
             .collect()
     }
@@ -671,8 +668,12 @@ fn solve<'a>(
     let x0 = Vector(DVector::from_vec(
         p0.iter().zip(&model.scale).map(|(p, s)| p / s).collect(),
     ));
+    // argmin stops on an absolute change of the residuals' norm (about √rows at the optimum):
+    // 1e-10 of that scale, which a fit of any length reaches, where a fixed 1e-12 asks a long
+    // log's norm for its last bits and iterates to the cap.
+    let tolerance = 1e-10 * (1.0 + (model.rows.len() as f64).sqrt());
     let solver = GaussNewton::new()
-        .with_tolerance(1e-12)
+        .with_tolerance(tolerance)
         .map_err(|e| CalibrationError::NotConverged(e.to_string()))?;
     let run = Executor::new(model, solver)
         .configure(|s| s.param(x0).max_iters(max_iterations))
