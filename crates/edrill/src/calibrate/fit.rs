@@ -91,6 +91,9 @@ pub struct FitOptions {
     /// estimated from a first fit's residuals and whitened in the final fit (AR(1),
     /// Prais–Winsten), so that the intervals hold for a log's autocorrelated noise.
     pub serial_correlation: bool,
+    /// Whether measurements far outside the fit (beyond [`OUTLIER_SIGMAS`]) are left out and
+    /// the fit run again.
+    pub reject_outliers: bool,
 }
 
 impl Default for FitOptions {
@@ -107,6 +110,7 @@ impl Default for FitOptions {
             max_iterations: 50,
             min_point_samples: 8,
             serial_correlation: true,
+            reject_outliers: true,
         }
     }
 }
@@ -260,6 +264,60 @@ impl ParameterKind {
             ParameterKind::PlasticViscosity => "Pa s",
         }
     }
+}
+
+/// Whitened residuals beyond this many robust standard deviations are outliers.
+pub const OUTLIER_SIGMAS: f64 = 4.0;
+
+/// A channel reading its largest (or smallest) value this many samples in a row is saturated.
+pub const SATURATED_RUN: usize = 3;
+
+/// `1.4826 · median |r|`: the standard deviation of Gaussian residuals, whatever a few outliers
+/// read.
+fn robust_spread(r: &[f64]) -> f64 {
+    let mut a: Vec<f64> = r
+        .iter()
+        .map(|e| e.abs())
+        .filter(|e| e.is_finite())
+        .collect();
+    if a.is_empty() {
+        return f64::INFINITY;
+    }
+    let mid = a.len() / 2;
+    let (_, median, _) = a.select_nth_unstable_by(mid, f64::total_cmp);
+    1.4826 * *median
+}
+
+/// The samples of `channel` at its largest or smallest value in a run of at least
+/// [`SATURATED_RUN`] samples: a sensor held at the end of its range. Only in a noisy channel,
+/// whose other values seldom repeat (in under 5 % of its samples): a noise-free or coarsely
+/// quantised one repeats its values everywhere, and its extremes are loads.
+fn saturated(channel: &[f64]) -> Vec<bool> {
+    let finite = || channel.iter().copied().filter(|v| v.is_finite());
+    let (lo, hi) = (
+        finite().fold(f64::INFINITY, f64::min),
+        finite().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let mut out = vec![false; channel.len()];
+    let repeats = (channel.windows(2))
+        .filter(|w| w[0] == w[1] && w[0] != lo && w[0] != hi)
+        .count();
+    if !(hi > lo) || repeats as f64 > 0.05 * channel.len() as f64 {
+        return out;
+    }
+    let mut i = 0;
+    while i < channel.len() {
+        let v = channel[i];
+        // From the next sample: a NaN is unequal even to itself.
+        let j = (i + 1..channel.len())
+            .find(|&j| channel[j] != v)
+            .unwrap_or(channel.len());
+        if (v == lo || v == hi) && j - i >= SATURATED_RUN {
+            out[i..j].fill(true);
+        }
+        i = j;
+    }
+    out
 }
 
 /// Lag-one autocorrelation of one channel's residuals `r` (rows of `rows`), over its pairs of
@@ -735,10 +793,21 @@ pub fn calibrate(
     input: &CalibrationInput<'_>,
     options: &FitOptions,
 ) -> Result<Calibration, CalibrationError> {
-    let mut c = fit_once(log, input, options)?;
+    let no_sample = vec![false; log.len()];
+    let (mut c, outliers) = fit_once(log, input, options, &no_sample)?;
+    // Outliers found: the whole fit again without them, its layers found on the clean log.
+    let dropped = outliers.iter().filter(|o| **o).count();
+    if dropped > 0 {
+        c = fit_once(log, input, options, &outliers)?.0;
+        c.warnings.push(format!(
+            "{dropped} samples lie beyond {OUTLIER_SIGMAS} standard deviations of the fit in \
+             their torque or force (spikes, a sensor's drop-outs) and are left out"
+        ));
+    }
     if options.boundaries.is_some() {
         return Ok(c);
     }
+    let excluded = outliers;
     // Layers found on the apparent SE whose fitted values lie closer than the least contrast
     // are one layer: the closest pair is merged and the fit run again on the boundaries left.
     let mut merged = 0;
@@ -766,7 +835,7 @@ pub fn calibrate(
             boundaries: Some(boundaries),
             ..options.clone()
         };
-        c = fit_once(log, input, &again)?;
+        c = fit_once(log, input, &again, &excluded)?.0;
     }
     if merged > 0 {
         c.warnings.push(format!(
@@ -779,12 +848,14 @@ pub fn calibrate(
     Ok(c)
 }
 
-/// One fit of `calibrate`, on the layers `options` gives or finds.
+/// One fit of `calibrate`, on the layers `options` gives or finds, leaving out the samples
+/// `excluded`; with the samples that are outliers of this fit (none when `excluded` has some).
 fn fit_once(
     log: &DriveLog,
     input: &CalibrationInput<'_>,
     options: &FitOptions,
-) -> Result<Calibration, CalibrationError> {
+    excluded: &[bool],
+) -> Result<(Calibration, Vec<bool>), CalibrationError> {
     let area = input.face.area()?;
     if !(input.thrust >= 0.0 && input.thrust.is_finite()) {
         return Err(CalibrationError::BadInput(format!(
@@ -810,11 +881,16 @@ fn fit_once(
     }
     let seg = segment(log, &options.segmenter);
     let speed = log.axial_speed();
+    // A sensor at the end of its range reads its limit, not the load.
+    let (torque_clipped, force_clipped) = (saturated(&log.rig_torque), saturated(&log.rig_force));
     let finite = |i: usize| {
         log.rig_torque[i].is_finite()
             && log.rig_force[i].is_finite()
             && log.tool_position[i].is_finite()
             && log.rotary_speed[i].is_finite()
+            && !torque_clipped[i]
+            && !force_clipped[i]
+            && !excluded[i]
     };
     let rows_of = |pred: &dyn Fn(SampleKind) -> bool| -> Vec<Row> {
         (0..log.len())
@@ -1128,6 +1204,43 @@ fn fit_once(
     if options.noise.is_none() || m.rho != (0.0, 0.0) {
         (p, m) = solve(m, &p, options.max_iterations)?;
     }
+    // 5b. Outliers (spikes, a drop-out read as zero): the measurements whose whitened residual
+    // lies beyond OUTLIER_SIGMAS robust standard deviations (1.4826 × the median absolute
+    // residual) are left out, the noise's correlation estimated again on the rest, and the fit
+    // run again. Gaussian noise has one such measurement in about 16 000; where more than 5 %
+    // lie there, they are the noise's or the model's own shape, not outliers, and all are kept.
+    let mut outliers = vec![false; log.len()];
+    // A log without noise (its torque's noise below a millionth of its torque) has no outliers:
+    // its residuals are the arithmetic's.
+    let torques = m
+        .rows
+        .iter()
+        .filter(|r| r.torque)
+        .map(|r| log.rig_torque[r.sample].abs());
+    let mean_torque = torques.clone().sum::<f64>() / torques.count().max(1) as f64;
+    let noisy = m.sigma.0 > 1e-6 * mean_torque;
+    if options.reject_outliers && noisy && !excluded.iter().any(|e| *e) {
+        let x: Vec<f64> = p.iter().zip(&m.scale).map(|(a, s)| a / s).collect();
+        let r = m.residuals(&x);
+        let limit = OUTLIER_SIGMAS * robust_spread(&r);
+        let outside = r.iter().filter(|e| e.abs() > limit).count();
+        if outside as f64 <= 0.05 * r.len() as f64 {
+            for (row, e) in m.rows.iter().zip(&r) {
+                if e.abs() > limit {
+                    outliers[row.sample] = true;
+                }
+            }
+        }
+    }
+    let clipped = (0..log.len())
+        .filter(|&i| torque_clipped[i] || force_clipped[i])
+        .count();
+    if clipped > 0 {
+        warnings.push(format!(
+            "{clipped} samples read a sensor's limit (the torque's or the force's largest or \
+             smallest value, held for {SATURATED_RUN} samples or more) and are left out"
+        ));
+    }
     // 6. Covariance s²(JᵀWJ)⁻¹ in the physical parameters.
     let x: Vec<f64> = p.iter().zip(&m.scale).map(|(a, s)| a / s).collect();
     let r = m.residuals(&x);
@@ -1219,7 +1332,7 @@ fn fit_once(
             calibration.operating_points.len()
         ));
     }
-    Ok(calibration)
+    Ok((calibration, outliers))
 }
 
 /// A parameter's 95 % interval from a residual bootstrap.

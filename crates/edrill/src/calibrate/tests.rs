@@ -958,6 +958,51 @@ fn a_pump_law_the_log_does_not_follow_is_reported_not_kept() {
 /// Coverage of the 95 % intervals (μ·β, the SE/η at 15 m and at 45 m) and the share of logs
 /// with more than the true two layers, over `seeds` logs with AR(1) noise of `rho`.
 fn ar1_coverage(rho: f64, seeds: u64, options: &FitOptions) -> ([usize; 3], usize) {
+    ar1_coverage_of(rho, seeds, options, &|_, _| {})
+}
+
+/// `log` as a real one reads: spikes of ±20 σ on 1 % of the torques and of the forces, five
+/// gaps of 10 samples (not measured), and the force sensor clipped at the level that 1 % of the
+/// samples reach (it reads its limit there).
+fn spoiled(log: &mut DriveLog, seed: u64) {
+    let mut rng = ChaCha8Rng::seed_from_u64(1000 + seed);
+    let n = log.len();
+    for i in 0..n {
+        let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
+        if rng.random::<f64>() < 0.01 {
+            log.rig_torque[i] += sign * 20.0 * NOISE.0;
+        }
+        if rng.random::<f64>() < 0.01 {
+            log.rig_force[i] += sign * 20.0 * NOISE.1;
+        }
+    }
+    for _ in 0..5 {
+        let start = rng.random_range(0..n - 10);
+        for i in start..start + 10 {
+            log.rig_torque[i] = f64::NAN;
+            log.rig_force[i] = f64::NAN;
+        }
+    }
+    let mut sorted: Vec<f64> = log
+        .rig_force
+        .iter()
+        .copied()
+        .filter(|f| f.is_finite())
+        .collect();
+    sorted.sort_by(f64::total_cmp);
+    let clip = sorted[(0.99 * sorted.len() as f64) as usize];
+    for f in log.rig_force.iter_mut() {
+        *f = f.min(clip);
+    }
+}
+
+/// [`ar1_coverage`] of logs changed by `spoil` (the log and its seed) after the noise.
+fn ar1_coverage_of(
+    rho: f64,
+    seeds: u64,
+    options: &FitOptions,
+    spoil: &dyn Fn(&mut DriveLog, u64),
+) -> ([usize; 3], usize) {
     let plan = ream_plan(LENGTH);
     let g = geometry();
     let truth = [0.25, 2.0e7 / 0.35, 5.0e7 / 0.35];
@@ -978,13 +1023,14 @@ fn ar1_coverage(rho: f64, seeds: u64, options: &FitOptions) -> ([usize; 3], usiz
             (0.0, 0.0),
             seed,
         );
-        let log = synthetic::correlated(&clean, &noise, rho, seed);
+        let mut log = synthetic::correlated(&clean, &noise, rho, seed);
+        spoil(&mut log, seed);
         let c = calibrate(
             &log,
             &input(&g, CutUnknowns::SpecificEnergyOverEfficiency),
             options,
         )
-        .unwrap();
+        .unwrap_or_else(|e| panic!("ρ {rho}, seed {seed}: {e}"));
         extra += usize::from(c.layers.boundaries.len() > 1);
         let at = |s: f64| 1 + c.layers.layer_at(s);
         for (k, i) in [0, at(15.0), at(45.0)].into_iter().enumerate() {
@@ -1044,4 +1090,55 @@ fn the_bootstrap_blocks_grow_with_the_noises_correlation() {
     assert!(block_length(0.5, 400) < block_length(0.9, 400));
     assert_eq!(block_length(0.99, 20), 10);
     assert_eq!(block_length(0.9, 1), 1);
+}
+
+#[test]
+fn with_spikes_gaps_and_a_clipped_sensor_the_intervals_still_cover_the_truth() {
+    // The AR(1) logs at ρ = 0.9 of the test above, spoiled as a rig's log is (`spoiled`): the
+    // spikes left out as outliers, the gaps skipped, the clipped forces left out as a sensor's
+    // limit; every 95 % interval holds the truth in 90 to 98 % of 200 seeds.
+    let seeds = std::env::var("SEEDS").map_or(200, |v| v.parse().unwrap());
+    let (hits, extra) = ar1_coverage_of(0.9, seeds, &FitOptions::default(), &spoiled);
+    eprintln!("spoiled, ρ = 0.9: coverage {hits:?} of {seeds}, extra layers in {extra}");
+    for (k, h) in hits.iter().enumerate() {
+        let share = *h as f64 / seeds as f64;
+        assert!(
+            (0.90..=0.98).contains(&share),
+            "parameter {k}: {h} of {seeds}"
+        );
+    }
+    assert!(extra as f64 <= 0.05 * seeds as f64, "{extra} extra layers");
+    // The fit says what it left out.
+    let g = geometry();
+    let mut log = synthetic::correlated(
+        &simulate(
+            &ream_plan(LENGTH),
+            &Truth {
+                mu_beta: 0.25,
+                quotient: &two_layer_truth,
+            },
+            (0.0, 0.0),
+            0,
+        ),
+        &synthetic::Noise {
+            torque: NOISE.0,
+            force: NOISE.1,
+            pressure: 0.0,
+            power: 0.0,
+        },
+        0.9,
+        0,
+    );
+    spoiled(&mut log, 0);
+    let c = calibrate(
+        &log,
+        &input(&g, CutUnknowns::SpecificEnergyOverEfficiency),
+        &FitOptions::default(),
+    )
+    .unwrap();
+    let said = c.warnings.join("\n");
+    assert!(
+        said.contains("are left out") && said.contains("a sensor's limit"),
+        "{said}"
+    );
 }
