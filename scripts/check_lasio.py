@@ -74,7 +74,9 @@ with tempfile.TemporaryDirectory() as tmp:
         assert len(data) == (3 if wrap else 1) * len(rows), (wrap, len(data), len(rows))
         got = calibrate(str(path))
         assert got.keys() == expected.keys(), (got.keys(), expected.keys())
+        # 1e-7: the fit stops on a change of 1e-10 of its residuals' norm, so the last digits of a
+        # value (written to 15 digits in the LAS) move its optimum by about 1e-9.
         for name, value in expected.items():
-            assert math.isclose(got[name], value, rel_tol=1e-9), (path.name, name, got[name], value)
+            assert math.isclose(got[name], value, rel_tol=1e-7), (path.name, name, got[name], value)
     print(f"lasio {lasio.__version__}: {len(rows)} samples written wrapped and unwrapped, "
-          f"{len(expected)} parameters as from the CSV to 1e-9")
+          f"{len(expected)} parameters as from the CSV to 1e-7")

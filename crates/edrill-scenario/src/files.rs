@@ -10,19 +10,32 @@ use edrill::units::rpm;
 
 type R<T> = Result<T, ScenarioError>;
 
-/// Rows of finite numbers under the exact header `columns`, in the file's units.
-fn table<const N: usize>(name: &str, text: &str, columns: [&str; N]) -> R<Vec<([f64; N], usize)>> {
-    let err = |line: usize, field: &str, message: String| ScenarioError {
+/// A CSV data file's reader: a header, fields trimmed, `#` comments; and its refusal at a line
+/// and field of the file `name`.
+pub(crate) fn csv_reader<'a>(
+    name: &'a str,
+    text: &'a str,
+) -> (
+    csv::Reader<&'a [u8]>,
+    impl Fn(usize, &str, String) -> ScenarioError + 'a,
+) {
+    let err = move |line: usize, field: &str, message: String| ScenarioError {
         file: name.to_string(),
         line,
         column: 0,
         field: field.to_string(),
         message,
     };
-    let mut reader = csv::ReaderBuilder::new()
+    let reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
+    (reader, err)
+}
+
+/// Rows of finite numbers under the exact header `columns`, in the file's units.
+fn table<const N: usize>(name: &str, text: &str, columns: [&str; N]) -> R<Vec<([f64; N], usize)>> {
+    let (mut reader, err) = csv_reader(name, text);
     let headers = reader
         .headers()
         .map_err(|e| err(1, "", e.to_string()))?

@@ -32,17 +32,7 @@ pub fn load(path: &Path, rod_length: f64) -> R<Vec<RodReading>> {
 
 /// Parse a rod log's text (module doc).
 pub fn parse(name: &str, text: &str, rod_length: f64) -> R<Vec<RodReading>> {
-    let err = |line: usize, field: &str, message: String| ScenarioError {
-        file: name.to_string(),
-        line,
-        column: 0,
-        field: field.to_string(),
-        message,
-    };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
+    let (mut reader, err) = crate::files::csv_reader(name, text);
     let headers = reader
         .headers()
         .map_err(|e| err(1, "", e.to_string()))?
