@@ -56,10 +56,17 @@
 //! pump's steady states, and each drive's efficiency to its logged electrical power; fitted
 //! apart from the above (they share no parameter with it).
 //!
+//! **Real logs**: a sample whose whitened residual lies beyond [`fit::OUTLIER_SIGMAS`] robust
+//! standard deviations is an outlier (a spike, a drop-out) and the whole fit runs again without
+//! it; a noisy channel held at its extreme for [`fit::SATURATED_RUN`] samples is a saturated
+//! sensor and those samples are left out; samples not measured are skipped. A whole job's log is
+//! split into its passes by [`passes`]; the fit takes one pass.
+//!
 //! Left out: a thrust inferred from the mast force (the paper law's is given), static friction of still
-//! samples, and the layer boundaries' own uncertainty (the fit takes them as
-//! found). [`bootstrap`] gives percentile intervals from a residual bootstrap besides the
-//! covariance's.
+//! samples, bounds on the parameters (a value outside [`ParameterKind::physical_range`] is warned
+//! of, not constrained), and the layer boundaries' own uncertainty (the fit takes them as
+//! found). [`bootstrap`] gives percentile intervals from a moving-block residual bootstrap
+//! besides the covariance's.
 
 pub mod drives;
 pub mod fit;
