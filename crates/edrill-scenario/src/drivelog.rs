@@ -24,6 +24,11 @@
 //! mnemonic) and unit, e.g. `rig_torque = { column = "Drehmoment", unit = "kN m" }`, and
 //! optionally `delimiter = ";"`. Units are parsed by [`edrill::units`].
 //!
+//! **Depth-indexed logs** (a drilling log sampled per depth, with no time): where there is no
+//! time channel but a rate of penetration (`rop_m_per_h`, LAS `ROP`/`ROPA`), each sample's time
+//! is the previous one's plus the depth between them over the ROP, and the axial speed is the
+//! ROP (toward the rig where the depth falls).
+//!
 //! Refused, with the file, the line, the column and what was expected: a time that does not
 //! increase, an unknown unit or one of the wrong dimension, a required channel missing (time,
 //! tool position, rotary speed, rig torque, rig force), a cell that is not a number, a row of the
@@ -106,6 +111,14 @@ const CHANNELS: &[ChannelDef] = &[
         names: &["axial_speed"],
         mnemonics: &["AXIAL_SPEED", "VAX"],
         example: "axial_speed_m_per_min",
+    },
+    ChannelDef {
+        key: "rate_of_penetration",
+        dimension: Dimension::SPEED,
+        required: false,
+        names: &["rop", "rate_of_penetration"],
+        mnemonics: &["ROP", "ROPA", "ROP5", "RATE_OF_PENETRATION"],
+        example: "rop_m_per_h",
     },
     ChannelDef {
         key: "mast_position",
@@ -364,17 +377,60 @@ fn error(file: &str, line: usize, column: usize, field: &str, message: String) -
     }
 }
 
+/// A depth-indexed log's time and axial speed from its rate of penetration: each sample's time
+/// is the previous one's plus the depth between them over the ROP, the speed the ROP (toward
+/// the rig where the depth falls). Refused where the ROP is not positive or the depth does not
+/// move.
+fn depth_indexed(file: &str, lines: &[usize], s: &[f64], rop: &[f64]) -> R<(Vec<f64>, Vec<f64>)> {
+    let mut time = Vec::with_capacity(s.len());
+    let mut t = 0.0;
+    for i in 0..s.len() {
+        if i > 0 {
+            let ds = (s[i] - s[i - 1]).abs();
+            if !(rop[i] > 0.0 && ds > 0.0) {
+                return Err(error(
+                    file,
+                    lines[i],
+                    0,
+                    "rate_of_penetration",
+                    format!(
+                        "a depth-indexed log's time comes from its rate of penetration: here the \
+                         ROP is {} m/h and the depth moves {ds} m; give a time column, or drop \
+                         the rows where the tool does not advance",
+                        rop[i] * 3600.0
+                    ),
+                ));
+            }
+            t += ds / rop[i];
+        }
+        time.push(t);
+    }
+    let deeper = s.last() >= s.first();
+    let speed = rop.iter().map(|r| if deeper { -r } else { *r }).collect();
+    Ok((time, speed))
+}
+
 /// Samples per channel, in SI, into a [`DriveLog`]; checks the time and the required channels.
 /// `lines[i]` is the file's line of sample `i` and `cols` the character column of each channel's
 /// value on it (for the time's refusal).
 fn assemble(
     file: &str,
     header_line: usize,
-    values: Vec<Option<Vec<f64>>>,
+    mut values: Vec<Option<Vec<f64>>>,
     phase: Option<Vec<String>>,
     lines: &[usize],
     time_columns: &[usize],
 ) -> R<DriveLog> {
+    let key = |k: &str| channel(k).expect("a channel");
+    let rop = values[key("rate_of_penetration")].take();
+    if let (None, Some(rop), Some(s)) = (&values[key("time")], &rop, &values[key("tool_position")])
+    {
+        let (time, speed) = depth_indexed(file, lines, s, rop)?;
+        values[key("time")] = Some(time);
+        if values[key("axial_speed")].is_none() {
+            values[key("axial_speed")] = Some(speed);
+        }
+    }
     for (c, def) in CHANNELS.iter().enumerate() {
         if def.required && values[c].is_none() {
             return Err(error(
@@ -383,10 +439,15 @@ fn assemble(
                 0,
                 def.key,
                 format!(
-                    "the log has no `{}` channel: expected {} column such as `{}` (or map one in a [log] mapping file)",
+                    "the log has no `{}` channel: expected {} column such as `{}` (or map one in a [log] mapping file){}",
                     def.key,
                     def.dimension.describe(),
-                    def.example
+                    def.example,
+                    if def.key == "time" {
+                        "; a depth-indexed log gives its rate of penetration instead (`rop_m_per_h`, LAS `ROP`)"
+                    } else {
+                        ""
+                    }
                 ),
             ));
         }

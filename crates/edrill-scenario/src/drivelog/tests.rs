@@ -428,3 +428,28 @@ fn drilling_log_units_are_read() {
         max_relative = 1e-15
     );
 }
+
+#[test]
+fn a_depth_indexed_log_takes_its_time_from_the_rate_of_penetration() {
+    // Every 0.5 m at 12 m/h: 150 s per sample (exact but for rounding, 1e-12), the axial speed
+    // the ROP away from the rig (a pilot going deeper). A sample where the tool does not advance
+    // is refused at its line.
+    let text = "tool_position_m,rop_m_per_h,rotary_speed_rpm,rig_torque_knm,rig_force_kn\n10,12,60,1,5\n10.5,12,60,1,5\n11,6,60,1,5\n";
+    let log = parse_csv_log("depth.csv", text, None).unwrap();
+    let expected = [0.0, 150.0, 450.0];
+    for (t, e) in log.time.iter().zip(expected) {
+        assert!((t - e).abs() < 1e-12, "{:?}", log.time);
+    }
+    assert!((log.axial_speed.as_ref().unwrap()[0] + 12.0 / 3600.0).abs() < 1e-15);
+    let still = "tool_position_m,rop_m_per_h,rotary_speed_rpm,rig_torque_knm,rig_force_kn\n10,12,60,1,5\n10,12,60,1,5\n";
+    let e = parse_csv_log("depth.csv", still, None).unwrap_err();
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (3, "rate_of_penetration"),
+        "{e}"
+    );
+    // Without either, the refusal says what a depth-indexed log needs.
+    let none = "tool_position_m,rotary_speed_rpm,rig_torque_knm,rig_force_kn\n10,60,1,5\n";
+    let e = parse_csv_log("depth.csv", none, None).unwrap_err();
+    assert!(e.message.contains("rop_m_per_h"), "{e}");
+}
