@@ -5,7 +5,7 @@
 //! scenario = "reference"
 //! objective = "duration"            # duration (default) | energy | cost
 //! # cost = { per_hour = 180, per_kwh = 0.3 }   # for objective = "cost", in any one currency
-//! max_evaluations = 200             # jobs run in all, the start included; default 200
+//! max_evaluations = 200             # points the search evaluates, the start included; default 200
 //! margin = "10 %"                   # of every drive's and the pump's limit kept free; default 10 %
 //!
 //! [[variable]]
@@ -102,7 +102,7 @@ pub struct Optimization {
     pub problem: Sweep,
     /// What to minimise.
     pub objective: Objective,
-    /// The most jobs to run, the start's included.
+    /// The most points to evaluate (each a job), the start included.
     pub max_evaluations: usize,
     /// The share of each limit (rotary, mast, pump) a feasible job leaves free, in [0, 1).
     pub margin: f64,

@@ -68,7 +68,7 @@ pub struct OptimizeReport {
     pub objective: &'static str,
     /// Its unit.
     pub unit: &'static str,
-    /// Jobs the search ran (the file's `max_evaluations` at most).
+    /// Points the search evaluated, each a job (the file's `max_evaluations` at most).
     pub evaluations: usize,
     /// The file's budget of jobs.
     pub max_evaluations: usize,

@@ -45,7 +45,7 @@ pub fn run(args: &Args) -> Result<()> {
     let unit = r.unit;
     writeln!(
         out,
-        "{} on {}: minimise the {}, {} of {} jobs run, {:.0} % of every limit kept free",
+        "{} on {}: minimise the {}, {} of {} points evaluated, {:.0} % of every limit kept free",
         r.optimisation, r.scenario, r.objective, r.evaluations, r.max_evaluations, r.margin_percent
     )?;
     let with_unit = |v: f64, unit: &Option<String>| match unit {
