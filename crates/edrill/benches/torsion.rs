@@ -2,11 +2,13 @@
 //! a whole stroke of the reference job (a 3 m rod at 0.35 m/min, 514 s, n_d = 5), rigid on the
 //! paper's law and axially compliant on the bit-rock law.
 //!
+//! Also the co-simulation of the FMU: 10 s of the 200 m ream stepped at 10 ms and 1 ms.
+//!
 //! Criterion reports the wall time of one run; the real-time factor is the simulated time
 //! divided by it (also printed once per case before measuring).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use edrill::torsion::{ReamingCase, simulate};
+use edrill::torsion::{Cosimulation, ReamingCase, simulate};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -65,6 +67,30 @@ fn bench(c: &mut Criterion) {
         b.iter(|| simulate(black_box(&input)).expect("runs"))
     });
     stroke.finish();
+
+    // The co-simulation (the FMU's stepping): 10 s of the reference ream, n_d = 5, the commands
+    // held over each communication step.
+    let mut cosim = c.benchmark_group("torsion_cosimulation_10s");
+    cosim.sample_size(10);
+    let input = ReamingCase::reference(5)
+        .and_then(|case| case.input())
+        .expect("the paper case builds");
+    for step in [0.01f64, 0.001] {
+        cosim.bench_with_input(
+            BenchmarkId::new("step_ms", step * 1e3),
+            &step,
+            |b, &step| {
+                b.iter(|| {
+                    let mut run = Cosimulation::new(black_box(&input), 0.0).expect("builds");
+                    for _ in 0..(10.0 / step).round() as usize {
+                        run.step(step).expect("steps");
+                    }
+                    run.sample()
+                })
+            },
+        );
+    }
+    cosim.finish();
 }
 
 criterion_group!(benches, bench);

@@ -204,6 +204,15 @@ impl ReamingCase {
         Ok(self.string_length.min(self.path.length()))
     }
 
+    /// Refuses a string shorter than one rod: its modes would be the rig's, not the string's.
+    pub fn check_in_hole(&self) -> Result<(), TorsionError> {
+        let (length, rod) = (self.length()?, self.string.rods().rod_length);
+        if length < rod {
+            return Err(TorsionError::ShorterThanRod { length, rod });
+        }
+        Ok(())
+    }
+
     /// The case's string as a lumped chain (half-end lumping), of the case's length.
     pub fn lumped_string(&self) -> Result<LumpedString, TorsionError> {
         Ok(LumpedString {

@@ -72,6 +72,14 @@ fn check_damping_ratio(value: f64) -> Result<(), TorsionError> {
     Ok(())
 }
 
+pub(crate) fn check_finite(what: &'static str, value: f64) -> Result<(), TorsionError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(TorsionError::NotFinite { what, value })
+    }
+}
+
 pub(crate) fn check_positive(what: &'static str, value: f64) -> Result<(), TorsionError> {
     if value > 0.0 && value.is_finite() {
         Ok(())

@@ -43,7 +43,10 @@
 //! (rotor and gearbox at the output) under a PI speed controller with back-calculation
 //! anti-windup, `İ = K_i e + (T − T_cmd)/T_t`. The mast: a speed-controlled axial drive with
 //! the force envelope of [`crate::rig::RatedCurve::reference_mast`], the same PI form (speed control with
-//! a force limit), moving mass = carriage + string when the string is axially rigid.
+//! a force limit), moving mass = carriage + string when the string is axially rigid. For
+//! co-simulation (the FMU), a torque on the rotary and a force on the carriage may instead come
+//! from outside ([`RotaryDrive::Torque`], [`AxialDrive::Force`], no envelope), and
+//! [`Cosimulation`] steps the model with the commands held between communication points.
 //!
 //! **Axial compliance** ([`LumpedString::axial_chain`], `TorsionInput::axial_chain`). Each node
 //! also moves axially: masses shared as the inertias are, springs `n_d E A/L`, stiffness-
@@ -90,6 +93,7 @@
 
 mod cases;
 mod chain;
+mod cosim;
 mod mud;
 mod quasi;
 mod sim;
@@ -98,11 +102,13 @@ mod wall_table;
 
 pub use cases::{ReamingCase, StringDynamics};
 pub use chain::{Chain, LumpedString, Lumping, MAX_DAMPING_RATIO, continuous_bar_frequencies};
+pub use cosim::{Cosimulation, CosimulationState, ToolMotion};
 pub use mud::BinghamMud;
 pub use quasi::{QuasiStaticInput, QuasiStaticStep, quasi_static};
 pub use sim::{
-    AxialDrive, CuttingLoad, Energies, FeedBackOff, Mast, RotaryDrive, RotaryMotor, ToolLoad,
-    TorsionInput, TorsionRun, TorsionSample, WallContact, simulate, simulate_observed,
+    AppliedForce, AppliedTorque, AxialDrive, CuttingLoad, Energies, FeedBackOff, Mast, RotaryDrive,
+    RotaryMotor, STALL_FRACTION, ToolLoad, TorsionInput, TorsionRun, TorsionSample, WallContact,
+    simulate, simulate_observed,
 };
 pub use stability::{OperatingPoint, Stability, operating_point, stability};
 
@@ -127,6 +133,35 @@ pub enum TorsionError {
         what: &'static str,
         /// The value given.
         value: f64,
+    },
+    /// The string in the hole is shorter than one rod.
+    #[error(
+        "the torsion study needs at least one rod in the hole: the string is {length:.3e} m, one rod {rod} m (a shorter string's modes are the rig's, not the string's)"
+    )]
+    ShorterThanRod {
+        /// String in the hole, m.
+        length: f64,
+        /// One rod, m.
+        rod: f64,
+    },
+    /// An input that must be a number is NaN or infinite.
+    #[error("{what} must be a finite number, got {value}")]
+    NotFinite {
+        /// Name of the input.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The stability analysis needs the rig's own controllers: a drive applied from outside (a
+    /// co-simulation's torque or force) has no steady point of its own.
+    #[error(
+        "the stability analysis needs the {drive}'s own controller, not a {what} applied from outside"
+    )]
+    NotControlled {
+        /// Which drive ("rotary" or "mast").
+        drive: &'static str,
+        /// What is applied ("torque" or "force").
+        what: &'static str,
     },
     /// An input lies above the largest value that makes physical sense.
     #[error("{what} must be at most {max}, got {value}")]

@@ -5,7 +5,7 @@
 //! they would pass that state through a dozen signatures.
 
 use super::TorsionError;
-use super::chain::{Chain, check_non_negative, check_positive};
+use super::chain::{Chain, check_finite, check_non_negative, check_positive};
 use super::mud::BinghamMud;
 use super::wall_table::WallTable;
 use crate::bore::Station;
@@ -181,6 +181,18 @@ pub enum RotaryDrive {
         /// Speed of node 0, rad/s.
         speed: f64,
     },
+    /// A torque applied on node 0 from outside: a motor and its controller modelled elsewhere
+    /// (a co-simulation), applied as given, with no envelope.
+    Torque(AppliedTorque),
+}
+
+/// A torque applied on the rotary from outside.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AppliedTorque {
+    /// Rotor and gearbox inertia at the output, kg·m².
+    pub inertia: f64,
+    /// Drive torque at the output, N·m.
+    pub torque: f64,
 }
 
 /// The mast: an axial speed-controlled drive with a force envelope.
@@ -243,6 +255,18 @@ pub enum AxialDrive {
     Still,
     /// The mast drives the string axially under a PI speed controller.
     Mast(Mast),
+    /// A force applied on the carriage from outside (a co-simulated mast drive), as given,
+    /// with no envelope.
+    Force(AppliedForce),
+}
+
+/// A force applied on the carriage from outside.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AppliedForce {
+    /// Carriage plus string mass, kg (the carriage alone with an axial chain), as [`Mast`]'s.
+    pub moving_mass: f64,
+    /// Force toward the rig (pulling), N.
+    pub force: f64,
 }
 
 /// Everything a torsion run needs (SI).
@@ -475,8 +499,8 @@ struct Scratch {
 }
 
 /// Prepared system.
-pub(super) struct System<'a> {
-    pub(super) input: &'a TorsionInput,
+pub(super) struct System {
+    pub(super) input: TorsionInput,
     pub(super) layout: Layout,
     wall: Option<Wall>,
     cut: Option<PreparedCut>,
@@ -534,6 +558,21 @@ fn validate(input: &TorsionInput) -> Result<(), TorsionError> {
                     value: speed,
                 });
             }
+        }
+        RotaryDrive::Torque(d) => {
+            check_non_negative("rotary inertia", d.inertia)?;
+            check_positive(
+                "rotary plus string-end inertia",
+                d.inertia + input.chain.inertias[0],
+            )?;
+            check_finite("rotary drive torque", d.torque)?;
+        }
+    }
+    if let AxialDrive::Force(f) = input.axial {
+        check_positive("mast moving mass", f.moving_mass)?;
+        check_finite("mast force", f.force)?;
+        if let Some(a) = &input.axial_chain {
+            check_positive("carriage plus rig-end mass", f.moving_mass + a.inertias[0])?;
         }
     }
     if let AxialDrive::Mast(m) = input.axial {
@@ -613,13 +652,13 @@ fn validate(input: &TorsionInput) -> Result<(), TorsionError> {
     Ok(())
 }
 
-impl<'a> System<'a> {
-    pub(super) fn new(input: &'a TorsionInput) -> Result<Self, TorsionError> {
+impl System {
+    pub(super) fn new(input: &TorsionInput) -> Result<Self, TorsionError> {
         Self::prepare(input, true)
     }
 
     /// `tabulate`: the wall contact from a [`WallTable`] (else torque & drag at every call).
-    pub(super) fn prepare(input: &'a TorsionInput, tabulate: bool) -> Result<Self, TorsionError> {
+    pub(super) fn prepare(input: &TorsionInput, tabulate: bool) -> Result<Self, TorsionError> {
         validate(input)?;
         let n = input.chain.elements();
         let layout = Layout {
@@ -672,6 +711,7 @@ impl<'a> System<'a> {
             // Thrusts up to the mast's largest force or four times the nominal thrust.
             let mast = match input.axial {
                 AxialDrive::Mast(m) => m.envelope.max_effort(0.0),
+                AxialDrive::Force(f) => f.force.abs(),
                 AxialDrive::Still => 0.0,
             };
             let nominal_thrust = cut.as_ref().map_or(0.0, |c| c.thrust_scale());
@@ -693,7 +733,7 @@ impl<'a> System<'a> {
             element_tension: vec![0.0; n],
         };
         Ok(Self {
-            input,
+            input: input.clone(),
             layout,
             wall,
             cut,
@@ -704,17 +744,37 @@ impl<'a> System<'a> {
     fn rotary_inertia(&self) -> f64 {
         match self.input.rotary {
             RotaryDrive::Motor(m) => m.inertia,
+            RotaryDrive::Torque(d) => d.inertia,
             RotaryDrive::PrescribedSpeed { .. } => 0.0,
         }
     }
 
-    fn initial_state(&self) -> Vec<f64> {
+    fn moving_mass(&self) -> f64 {
+        match self.input.axial {
+            AxialDrive::Mast(m) => m.moving_mass,
+            AxialDrive::Force(f) => f.moving_mass,
+            AxialDrive::Still => 0.0,
+        }
+    }
+
+    pub(super) fn initial_state(&self) -> Vec<f64> {
         let mut y = vec![0.0; self.layout.len()];
         y[self.layout.feed()] = 1.0;
         if let RotaryDrive::PrescribedSpeed { speed } = self.input.rotary {
             y[self.layout.omega(0)] = speed;
         }
         y
+    }
+
+    /// The states no right-hand side reads (the position and the energy integrals): their
+    /// Jacobian columns are zero.
+    pub(super) fn passive(&self) -> Vec<bool> {
+        let mut passive = vec![false; self.layout.len()];
+        passive[self.layout.position()] = true;
+        for k in 0..ENERGY_TERMS {
+            passive[self.layout.energy(k)] = true;
+        }
+        passive
     }
 
     /// Per-component absolute tolerances.
@@ -767,7 +827,7 @@ impl<'a> System<'a> {
         let mut loads = Loads::default();
         let v = match self.input.axial {
             AxialDrive::Still => 0.0,
-            AxialDrive::Mast(_) => y[l.advance()],
+            AxialDrive::Mast(_) | AxialDrive::Force(_) => y[l.advance()],
         };
         // Axial speed of node i toward the rig.
         let node_v = |i: usize| if l.axial { y[l.axial_speed(i)] } else { v };
@@ -926,6 +986,14 @@ impl<'a> System<'a> {
                 dy[l.rotary_integral()] = 0.0;
                 loads.rotary_torque = f + below0 + mud[0];
             }
+            RotaryDrive::Torque(d) => {
+                let inertia = chain.inertias[0] + d.inertia;
+                let applied = d.torque - below0 - mud[0];
+                let f = node_friction(0, applied, inertia, &mut loads);
+                dy[l.omega(0)] = (applied - f) / inertia;
+                dy[l.rotary_integral()] = 0.0;
+                loads.rotary_torque = d.torque;
+            }
         }
         for i in 1..=n {
             let applied = spring[i - 1] - if i < n { spring[i] } else { 0.0 } - mud[i];
@@ -992,6 +1060,8 @@ impl<'a> System<'a> {
                         RotaryDrive::PrescribedSpeed { speed } => {
                             (0.0, if speed != 0.0 { omega[n] / speed } else { 1.0 })
                         }
+                        // No envelope and no reference: nothing to back off from.
+                        RotaryDrive::Torque(_) => (0.0, 1.0),
                     };
                     let e_t = ((torque_ratio - b.torque_fraction) / (1.0 - b.torque_fraction))
                         .clamp(0.0, 1.0);
@@ -1012,6 +1082,15 @@ impl<'a> System<'a> {
                 };
                 dy[l.position()] = v;
                 loads.mast_force = force;
+            }
+            AxialDrive::Force(f) => {
+                dy[l.mast_integral()] = 0.0;
+                dy[l.advance()] = match axial_chain {
+                    Some(a) => (f.force - tension0) / (f.moving_mass + a.inertias[0]),
+                    None => (f.force - rig_force) / f.moving_mass,
+                };
+                dy[l.position()] = v;
+                loads.mast_force = f.force;
             }
         }
 
@@ -1037,13 +1116,13 @@ impl<'a> System<'a> {
             }
             kinetic += 0.5 * j * y[l.omega(i)].powi(2);
         }
-        if let AxialDrive::Mast(m) = self.input.axial {
+        if !matches!(self.input.axial, AxialDrive::Still) {
             let rig_end = self
                 .input
                 .axial_chain
                 .as_ref()
                 .map_or(0.0, |a| a.inertias[0]);
-            kinetic += 0.5 * (m.moving_mass + rig_end) * y[l.advance()].powi(2);
+            kinetic += 0.5 * (self.moving_mass() + rig_end) * y[l.advance()].powi(2);
         }
         let mut elastic: f64 = (0..l.n)
             .map(|i| 0.5 * chain.stiffness[i] * y[l.twist(i)].powi(2))
@@ -1059,7 +1138,7 @@ impl<'a> System<'a> {
         (kinetic, elastic)
     }
 
-    fn sample(&self, t: f64, y: &[f64]) -> TorsionSample {
+    pub(super) fn sample(&self, t: f64, y: &[f64]) -> TorsionSample {
         let l = &self.layout;
         let mut dy = vec![0.0; l.len()];
         let loads = self.eval(t, y, &mut dy);
@@ -1081,7 +1160,7 @@ impl<'a> System<'a> {
     }
 }
 
-fn solver_error(time: f64, cause: impl std::fmt::Display) -> TorsionError {
+pub(super) fn solver_error(time: f64, cause: impl std::fmt::Display) -> TorsionError {
     TorsionError::Solver {
         time,
         cause: cause.to_string(),
@@ -1118,11 +1197,11 @@ pub(super) fn simulate_from(
 }
 
 fn run_system(
-    system: System<'_>,
+    system: System,
     start: Option<&[f64]>,
     observer: &mut dyn FnMut(f64),
 ) -> Result<TorsionRun, TorsionError> {
-    let input = system.input;
+    let input = &system.input;
     let natural_frequencies_hz = input.chain.natural_frequencies()?;
     let nstates = system.layout.len();
     let y0 = match start {
@@ -1139,12 +1218,7 @@ fn run_system(
         None => system.initial_state(),
     };
     let atol = system.absolute_tolerances();
-    // The position and the energy integrals never feed back: their Jacobian columns are zero.
-    let mut passive = vec![false; nstates];
-    passive[system.layout.position()] = true;
-    for k in 0..ENERGY_TERMS {
-        passive[system.layout.energy(k)] = true;
-    }
+    let passive = system.passive();
     let settings = ode::Settings {
         relative_tolerance: input.relative_tolerance,
         absolute_tolerances: &atol,
@@ -1280,9 +1354,10 @@ fn references(input: &TorsionInput) -> (f64, f64) {
     let speed = match input.rotary {
         RotaryDrive::Motor(m) => m.speed_reference,
         RotaryDrive::PrescribedSpeed { speed } => speed.abs(),
+        RotaryDrive::Torque(_) => 0.0,
     };
     let advance = match input.axial {
-        AxialDrive::Still => 0.0,
+        AxialDrive::Still | AxialDrive::Force(_) => 0.0,
         AxialDrive::Mast(m) => m.advance_reference.abs(),
     };
     (speed, advance)

@@ -69,23 +69,23 @@ fn not_found(cause: impl Into<String>, residual: f64) -> TorsionError {
 fn steady_time(input: &TorsionInput) -> f64 {
     let r = match input.rotary {
         RotaryDrive::Motor(m) => m.ramp_time,
-        RotaryDrive::PrescribedSpeed { .. } => 0.0,
+        RotaryDrive::PrescribedSpeed { .. } | RotaryDrive::Torque(_) => 0.0,
     };
     let a = match input.axial {
         AxialDrive::Mast(m) => m.start_time + m.ramp_time,
-        AxialDrive::Still => 0.0,
+        AxialDrive::Still | AxialDrive::Force(_) => 0.0,
     };
     r.max(a) + 1.0
 }
 
-struct Reduced<'s, 'a> {
-    system: &'s System<'a>,
+struct Reduced<'s> {
+    system: &'s System,
     active: Vec<usize>,
     scale: Vec<f64>,
     t: f64,
 }
 
-impl Reduced<'_, '_> {
+impl Reduced<'_> {
     fn residual(&self, y: &[f64], work: &mut [f64]) -> DVector<f64> {
         self.system.eval(self.t, y, work);
         DVector::from_iterator(self.active.len(), self.active.iter().map(|&i| work[i]))
@@ -112,6 +112,18 @@ impl Reduced<'_, '_> {
 
 /// The steady operating point of `input` (after its ramps) and the eigenvalues there.
 pub fn operating_point(input: &TorsionInput) -> Result<OperatingPoint, TorsionError> {
+    if matches!(input.rotary, RotaryDrive::Torque(_)) {
+        return Err(TorsionError::NotControlled {
+            drive: "rotary",
+            what: "torque",
+        });
+    }
+    if matches!(input.axial, AxialDrive::Force(_)) {
+        return Err(TorsionError::NotControlled {
+            drive: "mast",
+            what: "force",
+        });
+    }
     let system = System::new(input)?;
     let l = &system.layout;
     let n = l.n;
@@ -162,6 +174,8 @@ pub fn operating_point(input: &TorsionInput) -> Result<OperatingPoint, TorsionEr
     let speed = match input.rotary {
         RotaryDrive::Motor(m) => m.speed_reference,
         RotaryDrive::PrescribedSpeed { speed } => speed,
+        // Refused above.
+        RotaryDrive::Torque(_) => 0.0,
     };
     for i in 0..=n {
         y[l.omega(i)] = speed;
