@@ -19,7 +19,7 @@ use edrill::torsion::ReamingCase;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelInputError {
     /// The torsion model covers reaming only.
-    #[error("the torsion model covers reaming: operation.kind must be \"pull\", not {0:?}")]
+    #[error("the torsion model covers reaming: operation.kind must be \"pull\", not \"{}\"", .0.name())]
     NotReaming(Motion),
     /// A model that cuts needs a soil.
     #[error("the torsion model needs a [soil] (a preset or a specific_energy, e.g. \"10 kWh/m3\")")]

@@ -103,6 +103,17 @@ pub enum Motion {
     Rotate,
 }
 
+impl Motion {
+    /// The word a scenario writes (`operation.kind`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Motion::Push => "push",
+            Motion::Pull => "pull",
+            Motion::Rotate => "rotate",
+        }
+    }
+}
+
 /// The `[operation]`: what `torque-drag`, `envelope` and `torsion` look at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint {

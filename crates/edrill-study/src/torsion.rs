@@ -4,7 +4,7 @@
 
 use crate::{Context, Error, Progress, Result, Study};
 use edrill::torsion::{
-    Energies, Stability, TorsionRun, TorsionSample, simulate_observed, stability,
+    Energies, ReamingCase, Stability, TorsionRun, TorsionSample, simulate_observed, stability,
 };
 use serde::Serialize;
 
@@ -45,22 +45,22 @@ pub struct TorsionReport {
 }
 
 impl Study {
+    /// The scenario's reaming case for the torsional string (its `[operation]` and `[torsion]`),
+    /// refused with less than one rod in the hole. `edrill torsion` runs it; `edrill fmu` builds
+    /// its co-simulation.
+    pub fn torsion_case(&self) -> Result<ReamingCase> {
+        let s = &self.scenario;
+        let case = s.torsion_case().context_with(|| s.name.clone())?;
+        case.check_in_hole()
+            .map_err(|e| Error::invalid("operation.tool_position", e.to_string()))?;
+        Ok(case)
+    }
+
     /// The torsional string's run on the scenario's reaming `[operation]` and `[torsion]`,
     /// telling `progress` the share of the simulated time done.
     pub fn torsion(&self, progress: &mut dyn Progress) -> Result<TorsionReport> {
         let s = &self.scenario;
-        let case = s.torsion_case().context_with(|| s.name.clone())?;
-        let rod = case.string.rods().rod_length;
-        if case.length()? < rod {
-            return Err(Error::invalid(
-                "operation.tool_position",
-                format!(
-                    "the torsion study needs at least one rod in the hole: the string is {:.3e} m, \
-                     one rod {rod} m (a shorter string's modes are the rig's, not the string's)",
-                    case.length()?
-                ),
-            ));
-        }
+        let case = self.torsion_case()?;
         let input = case.input()?;
         let run: TorsionRun = simulate_observed(&input, &mut |t| {
             let _ = progress.advance(t / input.duration);
