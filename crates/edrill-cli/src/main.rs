@@ -43,6 +43,8 @@ enum Command {
     Compare(cmd::compare::Args),
     /// Torsional dynamics of the rod string: natural frequencies, stick-slip, tool blockage.
     Torsion(cmd::torsion::Args),
+    /// The torsional and axial string as an FMU (FMI 2.0 co-simulation) for Simulink, Modelica, FMPy.
+    Fmu(cmd::fmu::Args),
     /// The rod-by-rod plan: pitch, depth, cover, bend per rod and clearance to utilities.
     Plan(cmd::plan::Args),
     /// Product pipe pullback (ASTM F1962): pull at A–D, pipe stresses, rig and ballast.
@@ -83,6 +85,7 @@ fn main() -> ExitCode {
         Some(Command::Envelope(args)) => cmd::envelope::run(&args),
         Some(Command::Battery(args)) => cmd::battery::run(&args),
         Some(Command::Torsion(args)) => cmd::torsion::run(&args),
+        Some(Command::Fmu(args)) => cmd::fmu::run(&args),
         Some(Command::Plan(args)) => cmd::plan::run(&args),
         Some(Command::Pullback(args)) => cmd::pullback::run(&args),
         Some(Command::FracOut(args)) => cmd::frac_out::run(&args),

@@ -161,6 +161,7 @@ fn every_command_s_help_has_an_example_that_names_the_command() {
         "battery",
         "compare",
         "torsion",
+        "fmu",
         "plan",
         "pullback",
         "sweep",

@@ -7,6 +7,7 @@ pub mod check;
 pub mod compare;
 pub mod envelope;
 pub mod example;
+pub mod fmu;
 pub mod frac_out;
 pub mod new;
 pub mod optimize;
