@@ -31,6 +31,14 @@ pub enum Error {
     /// A model refused its inputs or failed, with its own error as the source.
     #[error(transparent)]
     Model(Box<dyn std::error::Error + Send + Sync>),
+    /// The work was stopped from outside (Ctrl-C) before its end.
+    #[error("interrupted after {done} of {total} cases")]
+    Interrupted {
+        /// Cases finished.
+        done: usize,
+        /// Cases in all.
+        total: usize,
+    },
     /// Where an inner error happened (a sweep's case, a torsion case). Its message holds the
     /// inner one's, so it reads whole on its own.
     #[error("{context}: {inner}")]

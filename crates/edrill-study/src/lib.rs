@@ -20,6 +20,7 @@
 pub mod as_built;
 pub mod battery;
 pub mod calibrate;
+pub mod calibrations;
 pub mod check;
 pub mod compare;
 pub mod envelope;

@@ -65,7 +65,7 @@ pub struct Args {
     #[arg(long, value_name = "NAME")]
     pub save: Option<String>,
     /// The calibration library file (SQLite; made when missing).
-    #[arg(long, value_name = "FILE", default_value = super::calibrations::DEFAULT_LIBRARY)]
+    #[arg(long, value_name = "FILE", default_value = edrill_study::calibrations::DEFAULT_LIBRARY)]
     pub library: PathBuf,
     /// With --save: the site.
     #[arg(long, default_value = "")]
@@ -163,23 +163,6 @@ fn shown_unit(kind: ParameterKind) -> (f64, &'static str) {
     }
 }
 
-/// Today's date (UTC) as `YYYY-MM-DD` (Hinnant's civil-from-days).
-fn today() -> String {
-    let days = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs() / 86_400) as i64;
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!("{y:04}-{m:02}-{d:02}")
-}
-
 /// The scenario's text with the calibration written in, validated, written whole.
 fn write_scenario(
     args: &Args,
@@ -246,42 +229,16 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let r = &calibration.report;
     if let Some(name) = &args.save {
-        let record = edrill_scenario::library::Record {
+        let save = edrill_study::calibrations::SaveAs {
             name: name.clone(),
             site: args.site.clone(),
             soil: args.soil_description.clone(),
             rig: args.rig.clone(),
-            tool: args.tool.clone().unwrap_or_else(|| match &s.power {
-                Some(power) => format!("{:.0} mm", 1e3 * power.tool.face.diameter()),
-                None => String::new(),
-            }),
-            date: args.date.clone().unwrap_or_else(today),
-            log: shown.clone(),
-            parameters: r
-                .parameters
-                .iter()
-                .map(|p| edrill_scenario::library::StoredParameter {
-                    name: p.name.clone(),
-                    unit: p.unit.to_string(),
-                    value: p.value,
-                    standard_error: p.standard_error,
-                    low_95: p.low_95,
-                    high_95: p.high_95,
-                })
-                // Each layer's samples: what its value weighs in the one soil a scenario takes.
-                .chain(r.layers.iter().enumerate().map(|(k, l)| {
-                    edrill_scenario::library::StoredParameter {
-                        name: format!("{}[{k}]", edrill_scenario::library::LAYER_SAMPLES),
-                        unit: "1".into(),
-                        value: l.samples as f64,
-                        standard_error: 0.0,
-                        low_95: l.samples as f64,
-                        high_95: l.samples as f64,
-                    }
-                }))
-                .collect(),
+            tool: args.tool.clone(),
+            date: args.date.clone(),
         };
-        edrill_scenario::library::Library::open(&args.library)?.save(&record)?;
+        let record = study.record(&calibration, &shown, &save);
+        edrill_study::calibrations::save(&args.library, &record)?;
     }
     if args.json {
         return print_json(r);

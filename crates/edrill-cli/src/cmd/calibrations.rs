@@ -1,13 +1,10 @@
 //! `edrill calibrations [NAME] [--library FILE] [--json]`: the calibrations kept in a library.
 
 use crate::output::print_json;
-use anyhow::{Result, anyhow};
-use edrill_scenario::library::Library;
+use anyhow::Result;
+use edrill_study::calibrations::{self, DEFAULT_LIBRARY};
 use std::io::Write;
 use std::path::PathBuf;
-
-/// The library file when `--library` is not given.
-pub const DEFAULT_LIBRARY: &str = "edrill-calibrations.sqlite";
 
 #[derive(clap::Args)]
 #[command(
@@ -25,19 +22,10 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    if !args.library.exists() {
-        return Err(anyhow!(
-            "{}: no calibration library here (`edrill calibrate ... --save NAME --library FILE` makes one)",
-            args.library.display()
-        ));
-    }
-    let lib = Library::open(&args.library)?;
     let mut out = crate::output::stdout();
     match &args.name {
         Some(name) => {
-            let r = lib.get(name)?.ok_or_else(|| {
-                anyhow!("{}: no calibration named {name:?}", args.library.display())
-            })?;
+            let r = calibrations::get(&args.library, name)?;
             if args.json {
                 return print_json(&r);
             }
@@ -56,7 +44,7 @@ pub fn run(args: &Args) -> Result<()> {
             }
         }
         None => {
-            let all = lib.list()?;
+            let all = calibrations::list(&args.library)?;
             if args.json {
                 return print_json(&all);
             }
