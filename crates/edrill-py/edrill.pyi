@@ -7,12 +7,18 @@ run raises `ModelError`. A running job can be stopped with Ctrl-C (`KeyboardInte
 """
 
 import os
-from typing import Any, Optional, Sequence, TypedDict, Union
+from typing import Any, Optional, Sequence, TypedDict, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "ModelError", "Scenario", "ScenarioError", "__version__", "battery", "calibrate",
+    "calibration", "calibrations", "check", "compare", "envelope", "example", "example_text",
+    "examples", "frac_out", "load", "new", "optimize", "parse", "plan", "pullback", "run",
+    "sweep", "torque_drag", "torsion", "track",
+]
 
 class ScenarioError(ValueError):
     """A refused scenario."""
@@ -94,6 +100,7 @@ class BatteryTable(TypedDict):
     autonomy_s: npt.NDArray[np.float64]
     """`autonomy_s[pack, charge]`, s; inf where the charge covers the load."""
 
+@final
 class Scenario:
     """A validated scenario (SI throughout)."""
 
@@ -201,11 +208,29 @@ def calibrate(
     bootstrap: Optional[int] = None,
     seed: int = 1,
     pass_: Optional[str] = None,
+    save: Optional[str] = None,
+    library: Optional[str] = None,
+    site: Optional[str] = None,
+    soil_description: Optional[str] = None,
+    rig: Optional[str] = None,
+    tool: Optional[str] = None,
+    date: Optional[str] = None,
 ) -> dict[str, Any]:
     """The models calibrated from a drive log (`edrill calibrate SCENARIO LOG --json`); `fit`
     one of se-over-eta, se, eta, se-and-eta, eta-map; `from_` is `--from`, `pass_` is `--pass`
-    (pilot, reaming[0], ..., pullback: the pass of a whole job's log to fit). Raises ScenarioError
-    for a bad scenario or log, ValueError for a bad option."""
+    (pilot, reaming[0], ..., pullback: the pass of a whole job's log to fit). `save=NAME` keeps
+    the calibration in `library` (default edrill-calibrations.sqlite, made when missing) with its
+    site, soil, rig, tool (default the scenario's tool) and date (default today), as `--save`.
+    Raises ScenarioError for a bad scenario or log, ValueError for a bad option or a name kept
+    before."""
+
+def calibrations(library: Optional[str] = None) -> list[dict[str, Any]]:
+    """The calibrations kept in a library (`edrill calibrations --json`); default library
+    edrill-calibrations.sqlite. Raises ValueError where there is no library."""
+
+def calibration(name: str, library: Optional[str] = None) -> dict[str, Any]:
+    """One kept calibration (`edrill calibrations NAME --json`). Raises ValueError where there
+    is no library or no calibration of that name."""
 
 def optimize(spec: str) -> dict[str, Any]:
     """The optimiser over an optimisation file (`edrill optimize SPEC --json`). Raises

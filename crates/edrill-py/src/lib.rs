@@ -463,7 +463,7 @@ fn parse(
 
 /// An embedded example scenario by name (`examples()` lists them; default: the reference job).
 #[pyfunction]
-#[pyo3(signature = (name=edrill_scenario::DEFAULT_EXAMPLE))]
+#[pyo3(signature = (name=edrill_scenario::DEFAULT_EXAMPLE), text_signature = "(name='reference')")]
 fn example(py: Python<'_>, name: &str) -> PyResult<PyScenario> {
     let e = edrill_scenario::example(name).ok_or_else(|| {
         let names: Vec<&str> = edrill_scenario::EXAMPLES.iter().map(|e| e.name).collect();
@@ -661,9 +661,40 @@ fn sweep<'py>(
     }
     let sweep = edrill_scenario::sweep::load(&spec).map_err(|e| scenario_error(py, e))?;
     let cases = shard_cases(&sweep, shard);
-    let rows = py
-        .detach(|| run_cases(&sweep, &cases, &|_| {}))
-        .map_err(|e| study_error(py, e))?;
+    // The cases run on rayon's threads; this thread, which Python's signals reach, looks for
+    // one every SIGNAL_CHECK and stops the sweep when a handler raised (Ctrl-C).
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let (rows, raised) = py.detach(|| {
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(|| {
+                run_cases(&sweep, &cases, &|_| {
+                    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                })
+            });
+            let mut raised = None;
+            while !worker.is_finished() {
+                std::thread::sleep(SIGNAL_CHECK);
+                if raised.is_none()
+                    && let Err(e) = Python::attach(|py| py.check_signals())
+                {
+                    raised = Some(e);
+                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                }
+            }
+            let rows = worker
+                .join()
+                .unwrap_or_else(|_| Err(edrill_study::Error::invalid("sweep", "a case panicked")));
+            (rows, raised)
+        })
+    });
+    let rows = match (rows, raised) {
+        (Err(_), Some(e)) => return Err(e),
+        (rows, _) => rows.map_err(|e| study_error(py, e))?,
+    };
     to_py(
         py,
         &SweepTable {
@@ -675,10 +706,11 @@ fn sweep<'py>(
 
 /// The models calibrated from a drive log (`edrill calibrate SCENARIO LOG --json`): the fitted
 /// parameters with their intervals, the layers, the pump law and the drives. The options as
-/// the command line names them (`from_` for `--from`, `pass_` for `--pass`); saving to a library and writing a
-/// scenario are the command line's.
+/// the command line names them (`from_` for `--from`, `pass_` for `--pass`). `save=NAME` keeps
+/// the calibration in `library` with its `site`, `soil_description`, `rig`, `tool` and `date`
+/// (`--save`); writing a scenario is the command line's.
 #[pyfunction]
-#[pyo3(signature = (scenario, log, *, mapping=None, fit="se-over-eta", thrust=None, from_=None, until=None, bootstrap=None, seed=1, pass_=None))]
+#[pyo3(signature = (scenario, log, *, mapping=None, fit="se-over-eta", thrust=None, from_=None, until=None, bootstrap=None, seed=1, pass_=None, save=None, library=None, site=None, soil_description=None, rig=None, tool=None, date=None))]
 #[allow(clippy::too_many_arguments)]
 fn calibrate<'py>(
     py: Python<'py>,
@@ -692,6 +724,13 @@ fn calibrate<'py>(
     bootstrap: Option<usize>,
     seed: u64,
     pass_: Option<String>,
+    save: Option<String>,
+    library: Option<PathBuf>,
+    site: Option<String>,
+    soil_description: Option<String>,
+    rig: Option<String>,
+    tool: Option<String>,
+    date: Option<String>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let study = study_of(py, scenario)?;
     let options = edrill_study::calibrate::CalibrateOptions {
@@ -707,7 +746,47 @@ fn calibrate<'py>(
         .map_err(|e| scenario_error(py, e))?;
     let shown = log.display().to_string();
     let c = detached(py, |_| study.calibrate(&drive_log, &shown, &options))?;
+    if let Some(name) = save {
+        let save = edrill_study::calibrations::SaveAs {
+            name,
+            site: site.unwrap_or_default(),
+            soil: soil_description.unwrap_or_default(),
+            rig: rig.unwrap_or_default(),
+            tool,
+            date,
+        };
+        let record = study.record(&c, &shown, &save);
+        edrill_study::calibrations::save(&library_or_default(library), &record)
+            .map_err(|e| study_error(py, e))?;
+    }
     to_py(py, &c.report)
+}
+
+fn library_or_default(library: Option<PathBuf>) -> PathBuf {
+    library.unwrap_or_else(|| PathBuf::from(edrill_study::calibrations::DEFAULT_LIBRARY))
+}
+
+/// The calibrations kept in a library (`edrill calibrations --json`); default library
+/// `edrill-calibrations.sqlite` in the current folder.
+#[pyfunction]
+#[pyo3(signature = (library=None))]
+fn calibrations(py: Python<'_>, library: Option<PathBuf>) -> PyResult<Bound<'_, PyAny>> {
+    let all = edrill_study::calibrations::list(&library_or_default(library))
+        .map_err(|e| study_error(py, e))?;
+    to_py(py, &all)
+}
+
+/// One kept calibration (`edrill calibrations NAME --json`).
+#[pyfunction]
+#[pyo3(signature = (name, library=None))]
+fn calibration<'py>(
+    py: Python<'py>,
+    name: &str,
+    library: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let record = edrill_study::calibrations::get(&library_or_default(library), name)
+        .map_err(|e| study_error(py, e))?;
+    to_py(py, &record)
 }
 
 /// The optimiser over an optimisation file (`edrill optimize SPEC --json`): the best settings
@@ -781,5 +860,7 @@ fn edrill_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(calibrations, m)?)?;
+    m.add_function(wrap_pyfunction!(calibration, m)?)?;
     Ok(())
 }

@@ -401,6 +401,35 @@ def test_a_new_crossing_equals_the_clis_and_refuses_by_option():
 SWEEP = ROOT / "scenarios" / "sweep.toml"
 
 
+def test_ctrl_c_stops_a_sweep(tmp_path):
+    # 5 000 cases take minutes; SIGINT a second in ends the sweep with KeyboardInterrupt within
+    # a few seconds (the cases running finish, no other starts).
+    spec = tmp_path / "long.toml"
+    spec.write_text(SWEEP.read_text().replace("cases = 200", "cases = 5000"))
+    script = (
+        "import edrill, sys\n"
+        "try:\n"
+        f"    edrill.sweep({str(spec)!r})\n"
+        "except KeyboardInterrupt:\n"
+        "    sys.exit(42)\n"
+        "sys.exit(0)\n"
+    )
+    import signal
+    import sys
+    import time
+    child = subprocess.Popen([sys.executable, "-c", script])
+    time.sleep(1.5)
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    try:
+        code = child.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        child.kill()
+        pytest.fail("the sweep went on after Ctrl-C")
+    assert code == 42, code
+    assert time.monotonic() - sent < 30
+
+
 def test_a_sweep_gives_the_clis_summary_and_its_rows_as_columns(tmp_path):
     # The summary is `edrill sweep --json`'s; the columns are the CSV's, value for value (1e-12
     # relative: the CSV writes each number's shortest round-trip form).
@@ -475,3 +504,23 @@ def test_a_calibration_equals_the_clis(tmp_path):
     assert [p["name"] for p in r["log_passes"]] == ["pilot", "reaming[0]", "pullback"]
     with pytest.raises(ValueError, match=r"--pass reaming\[0\]"):
         edrill.calibrate(str(scenario), str(log))
+    # The library: kept from Python, read back by the CLI and by Python alike; a name kept
+    # before, and a library or a name that is not there, refused.
+    library = tmp_path / "site.sqlite"
+    with pytest.raises(ValueError, match="no calibration library"):
+        edrill.calibrations(library=str(library))
+    edrill.calibrate(str(scenario), str(log), fit="se", thrust="0 N", pass_="reaming[0]",
+                     save="site-a-ream", library=str(library), site="Site A", date="2026-12-24")
+    listed = edrill.calibrations(library=str(library))
+    assert listed == cli("calibrations", "--library", str(library), "--json")
+    assert [k["name"] for k in listed] == ["site-a-ream"]
+    kept = edrill.calibration("site-a-ream", library=str(library))
+    assert kept == cli("calibrations", "site-a-ream", "--library", str(library), "--json")
+    assert kept["site"] == "Site A" and kept["date"] == "2026-12-24"
+    assert [p["name"] for p in kept["parameters"]][:2] == [p["name"] for p in r["parameters"]][:2]
+    assert kept["parameters"][0]["value"] == r["parameters"][0]["value"]
+    with pytest.raises(ValueError, match="site-a-ream"):
+        edrill.calibrate(str(scenario), str(log), fit="se", thrust="0 N", pass_="reaming[0]",
+                         save="site-a-ream", library=str(library))
+    with pytest.raises(ValueError, match="no calibration named"):
+        edrill.calibration("site-b", library=str(library))

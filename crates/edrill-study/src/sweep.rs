@@ -2,12 +2,13 @@
 //! every core (rayon), one row of figures per case, and the distribution of each result with
 //! the inputs that move it most (Spearman's ρ). Writing the rows (Parquet, CSV) is the face's.
 
-use crate::{Context, Result, Study};
+use crate::{Context, Error, Result, Study};
 use edrill::explore::{self, JobFigures, PHASE_KINDS};
 use edrill_scenario::sweep::{Case, Cell, Sweep};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// One case's results.
 #[derive(Debug, Clone)]
@@ -46,12 +47,14 @@ pub fn shard_cases(sweep: &Sweep, shard: (usize, usize)) -> Vec<&Case> {
         .collect()
 }
 
-/// Runs `cases` in parallel, `done` called after each. Every case is validated before any
-/// runs: a bad one is refused at once (the lowest-numbered), nothing run.
+/// Runs `cases` in parallel, `done` called after each with the number finished. Every case is
+/// validated before any runs: a bad one is refused at once (the lowest-numbered), nothing run.
+/// Once `done` answers [`ControlFlow::Break`] no further case starts, and the sweep ends with
+/// [`Error::Interrupted`].
 pub fn run_cases(
     sweep: &Sweep,
     cases: &[&Case],
-    done: &(dyn Fn(usize) + Sync),
+    done: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
 ) -> Result<Vec<SweepRow>> {
     if let Some((_, e)) = cases
         .par_iter()
@@ -61,14 +64,27 @@ pub fn run_cases(
         return Err(e.into());
     }
     let finished = AtomicUsize::new(0);
-    cases
+    let stopped = AtomicBool::new(false);
+    let rows: Vec<Option<Result<SweepRow>>> = cases
         .par_iter()
         .map(|c| {
+            if stopped.load(Ordering::Relaxed) {
+                return None;
+            }
             let row = run_case(sweep, c);
-            done(finished.fetch_add(1, Ordering::Relaxed) + 1);
-            row
+            if done(finished.fetch_add(1, Ordering::Relaxed) + 1).is_break() {
+                stopped.store(true, Ordering::Relaxed);
+            }
+            Some(row)
         })
-        .collect()
+        .collect();
+    if stopped.load(Ordering::Relaxed) {
+        return Err(Error::Interrupted {
+            done: finished.load(Ordering::Relaxed),
+            total: cases.len(),
+        });
+    }
+    rows.into_iter().flatten().collect()
 }
 
 /// A result column: name, unit, and its value in a row.

@@ -192,7 +192,10 @@ fn run_with_env(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<()>
     let sweep = edrill_scenario::sweep::load(&args.spec)?;
     let cases = shard_cases(&sweep, shard);
     let bar = crate::output::progress(cases.len(), args.quiet, "sweep");
-    let rows = run_cases(&sweep, &cases, &|done| bar.set_position(done as u64));
+    let rows = run_cases(&sweep, &cases, &|done| {
+        bar.set_position(done as u64);
+        std::ops::ControlFlow::Continue(())
+    });
     bar.finish_and_clear();
     let rows = rows?;
     let mut files = vec![];
