@@ -341,7 +341,7 @@ def same(a, b, path=""):
         assert a == b, (path, a, b)
 
 
-@pytest.mark.parametrize("example", ["reference", "crossing", "pilot", "blockage"])
+@pytest.mark.parametrize("example", edrill.examples())
 def test_every_study_command_equals_the_clis_json(example, tmp_path):
     # The same study API under both faces: each command's Python answer is its --json,
     # or the same refusal.
@@ -462,6 +462,41 @@ def test_a_sweep_gives_the_clis_summary_and_its_rows_as_columns(tmp_path):
         edrill.sweep(str(SWEEP), shard=(4, 3))
     with pytest.raises(edrill.ScenarioError):
         edrill.sweep(str(tmp_path / "missing.toml"))
+
+
+def _shard(args):
+    return edrill.sweep(*args)["columns"]
+
+
+def test_a_sweep_over_a_process_pool_gives_the_clis_rows(tmp_path):
+    # Three shards in three processes, merged by case number, are the unsharded CLI's rows:
+    # the same numbers (1e-12), the same order once sorted.
+    from concurrent.futures import ProcessPoolExecutor
+    spec = tmp_path / "small.toml"
+    spec.write_text(SWEEP.read_text().replace("cases = 200", "cases = 24"))
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        parts = list(pool.map(_shard, [(str(spec), (i, 3)) for i in (1, 2, 3)]))
+    merged = {}
+    for columns in parts:
+        by_name = {c["name"]: c["values"] for c in columns}
+        for k, case in enumerate(by_name["case"]):
+            merged[case] = {name: values[k] for name, values in by_name.items()}
+    out = tmp_path / "out"
+    cli("sweep", str(spec), "--csv", "--out", str(out), "--json", "--quiet")
+    import csv
+    with open(next(out.glob("*.csv"))) as f:
+        rows = list(csv.DictReader(f))
+    assert sorted(merged) == [int(r["case"]) for r in rows] == list(range(1, 25))
+    for row in rows:
+        mine = merged[int(row["case"])]
+        for name, text in row.items():
+            value = mine[name]
+            if value is None:
+                assert text == "", name
+            elif isinstance(value, str):
+                assert value == text, name
+            else:
+                assert close(value, float(text), 1e-12), name
 
 
 def test_the_optimiser_gives_the_clis_report():
