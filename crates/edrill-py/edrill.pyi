@@ -113,6 +113,13 @@ class Scenario:
     @property
     def has_job(self) -> bool:
         """Whether the scenario describes a whole job (`[job]`)."""
+    def to_toml(self) -> str:
+        """The scenario's TOML text, to write back to a file."""
+    def set(self, path: str, value: Union[str, float, int, bool]) -> "Scenario":
+        """A new scenario with the value at `path` (`"soil.specific_energy"`,
+        `"job.reaming[0].advance"`, `[*]` for every element) set to `value` (a quantity with its
+        unit, `"13 kWh/m3"`, a number, a bool or a word), as a sweep sets it, validated. Raises
+        ScenarioError at the path. The text is re-written: comments are not kept."""
     def job(self) -> JobResult:
         """The whole job on the scenario's battery, as `edrill run`."""
     def torque_drag(self) -> TorqueDragResult:

@@ -157,6 +157,9 @@ fn non_negative_list(name: &str, values: Vec<f64>) -> PyResult<Vec<f64>> {
 #[pyclass(frozen, name = "Scenario", module = "edrill")]
 struct PyScenario {
     study: Study,
+    /// Its TOML text and the folder that resolves the files it names.
+    text: String,
+    base_dir: Option<PathBuf>,
 }
 
 impl PyScenario {
@@ -193,6 +196,41 @@ impl PyScenario {
     #[getter]
     fn has_job(&self) -> bool {
         self.inner().job.is_some()
+    }
+
+    /// The scenario's TOML text (to write back to a file).
+    fn to_toml(&self) -> &str {
+        &self.text
+    }
+
+    /// A new scenario with the value at `path` (`"soil.specific_energy"`,
+    /// `"job.reaming[0].advance"`, `[*]` for every element) set to `value` (a quantity with
+    /// its unit, `"13 kWh/m3"`, or a number, a bool or a word), as a sweep sets it, validated.
+    /// Raises ScenarioError at the path. The text is re-written: comments are not kept.
+    fn set(&self, py: Python<'_>, path: &str, value: &Bound<'_, PyAny>) -> PyResult<PyScenario> {
+        let value = if let Ok(b) = value.cast::<pyo3::types::PyBool>() {
+            toml::Value::Boolean(b.is_true())
+        } else if let Ok(i) = value.extract::<i64>() {
+            toml::Value::Integer(i)
+        } else if let Ok(x) = value.extract::<f64>() {
+            toml::Value::Float(x)
+        } else if let Ok(s) = value.extract::<String>() {
+            toml::Value::String(s)
+        } else {
+            return Err(PyValueError::new_err(format!(
+                "{path}: expected a quantity as text (\"13 kWh/m3\"), a number or a bool"
+            )));
+        };
+        let name = &self.inner().name;
+        let text = edrill_scenario::sweep::set_value(name, &self.text, path, value)
+            .map_err(|e| scenario_error(py, e))?;
+        let study =
+            Study::parse(name, &text, self.base_dir.as_deref()).map_err(|e| study_error(py, e))?;
+        Ok(PyScenario {
+            study,
+            text,
+            base_dir: self.base_dir.clone(),
+        })
     }
 
     fn __repr__(&self) -> String {
@@ -441,9 +479,14 @@ fn series<'py>(py: Python<'py>, r: &JobResult) -> PyResult<Bound<'py, PyDict>> {
 /// Read and validate a scenario file (TOML; the files it names are found beside it).
 #[pyfunction]
 fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyScenario> {
-    Study::load(&path)
-        .map(|study| PyScenario { study })
-        .map_err(|e| study_error(py, e))
+    let study = Study::load(&path).map_err(|e| study_error(py, e))?;
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+    Ok(PyScenario {
+        study,
+        text,
+        base_dir: path.parent().map(|p| p.to_path_buf()),
+    })
 }
 
 /// Validate a scenario given as TOML text; `name` is used in messages, `base_dir` resolves the
@@ -456,9 +499,12 @@ fn parse(
     name: &str,
     base_dir: Option<PathBuf>,
 ) -> PyResult<PyScenario> {
-    Study::parse(name, text, base_dir.as_deref())
-        .map(|study| PyScenario { study })
-        .map_err(|e| study_error(py, e))
+    let study = Study::parse(name, text, base_dir.as_deref()).map_err(|e| study_error(py, e))?;
+    Ok(PyScenario {
+        study,
+        text: text.to_string(),
+        base_dir,
+    })
 }
 
 /// An embedded example scenario by name (`examples()` lists them; default: the reference job).

@@ -359,6 +359,30 @@ def test_every_study_command_equals_the_clis_json(example, tmp_path):
         same(function(str(toml)), json.loads(done.stdout), f"{example} {command}")
 
 
+def test_a_scenario_is_changed_by_its_paths_and_written_back(tmp_path):
+    # As a sweep sets a parameter: the new scenario is validated, the old one unchanged; a bad
+    # path or value is refused at its field; the text written back reads as the same scenario.
+    s = edrill.example("reference")
+    harder = s.set("soil.specific_energy", "13 kWh/m3")
+    a, b = s.job(), harder.job()
+    assert b["energy_j"] > a["energy_j"]
+    slower = s.set("job.reaming[*].advance", "0.3 m/min").set("friction.mu", 0.35)
+    assert slower.job()["duration_s"] > a["duration_s"]
+    with pytest.raises(edrill.ScenarioError) as e:
+        s.set("soil.specific_energy", "13 kWh")
+    assert e.value.field == "soil.specific_energy"
+    with pytest.raises(edrill.ScenarioError) as e:
+        s.set("job.reaming[7].advance", "0.3 m/min")
+    assert e.value.field == "job.reaming[7].advance" and "[7]" in e.value.message
+    with pytest.raises(edrill.ScenarioError, match="not a scenario path"):
+        s.set("soil..x", 1)
+    path = tmp_path / "harder.toml"
+    path.write_text(harder.to_toml())
+    again = edrill.load(str(path))
+    assert again.job()["energy_j"] == b["energy_j"]
+    assert edrill.example("crossing").to_toml() == edrill.example_text("crossing")
+
+
 def test_a_scenario_argument_may_be_an_object_a_name_a_path_or_text(tmp_path):
     text = edrill.example_text("crossing")
     (tmp_path / "c.toml").write_text(text)

@@ -186,6 +186,28 @@ pub(crate) fn segments(path: &str) -> Option<Vec<Segment>> {
     Some(out)
 }
 
+/// The scenario text `text` (named `name` in messages) with the value at `path`
+/// (`job.reaming[0].advance`, `[*]` for every element) set to `value`, as a sweep sets its
+/// parameters; the text comes back re-written (comments and layout are not kept). Refused at
+/// the path when it is not one or does not fit the scenario; the caller validates the result.
+pub fn set_value(name: &str, text: &str, path: &str, value: Value) -> R<String> {
+    let refuse = |message: String| ScenarioError {
+        file: name.to_string(),
+        line: 0,
+        column: 0,
+        field: path.to_string(),
+        message,
+    };
+    let mut table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| refuse(format!("not TOML: {}", e.message())))?;
+    let segments = segments(path).ok_or_else(|| {
+        refuse("not a scenario path: keys joined by dots, e.g. `job.reaming[0].advance`".into())
+    })?;
+    set(&mut table, &segments, value).map_err(refuse)?;
+    toml::to_string(&table).map_err(|e| refuse(e.to_string()))
+}
+
 /// Set `path` in `table` to `value`, creating missing tables (never a missing array element).
 fn set(table: &mut toml::Table, path: &[Segment], value: Value) -> Result<(), String> {
     let mut here = Value::Table(std::mem::take(table));
