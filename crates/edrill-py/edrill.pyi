@@ -205,7 +205,7 @@ def sweep(spec: str, shard: Optional[tuple[int, int]] = None) -> dict[str, Any]:
 
 def calibrate(
     scenario: Any,
-    log: str,
+    log: Any,
     *,
     mapping: Optional[str] = None,
     fit: str = "se-over-eta",
@@ -224,7 +224,8 @@ def calibrate(
     date: Optional[str] = None,
 ) -> dict[str, Any]:
     """The models calibrated from a drive log (`edrill calibrate SCENARIO LOG --json`); `fit`
-    one of se-over-eta, se, eta, se-and-eta, eta-map; `from_` is `--from`, `pass_` is `--pass`
+    one of se-over-eta, se, eta, se-and-eta, eta-map; `log` a CSV or LAS file's path, or a
+    pandas DataFrame with the CSV's columns; `from_` is `--from`, `pass_` is `--pass`
     (pilot, reaming[0], ..., pullback: the pass of a whole job's log to fit). `save=NAME` keeps
     the calibration in `library` (default edrill-calibrations.sqlite, made when missing) with its
     site, soil, rig, tool (default the scenario's tool) and date (default today), as `--save`.

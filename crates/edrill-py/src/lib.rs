@@ -761,7 +761,7 @@ fn sweep<'py>(
 fn calibrate<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
-    log: PathBuf,
+    log: &Bound<'py, PyAny>,
     mapping: Option<PathBuf>,
     fit: &str,
     thrust: Option<String>,
@@ -788,9 +788,7 @@ fn calibrate<'py>(
         seed,
         pass: pass_,
     };
-    let drive_log = edrill_scenario::drivelog::load_log(&log, mapping.as_deref())
-        .map_err(|e| scenario_error(py, e))?;
-    let shown = log.display().to_string();
+    let (drive_log, shown) = drive_log(py, log, mapping)?;
     let c = detached(py, |_| study.calibrate(&drive_log, &shown, &options))?;
     if let Some(name) = save {
         let save = edrill_study::calibrations::SaveAs {
@@ -806,6 +804,39 @@ fn calibrate<'py>(
             .map_err(|e| study_error(py, e))?;
     }
     to_py(py, &c.report)
+}
+
+/// A drive log given as a path, or as a pandas `DataFrame` with the CSV's columns (read as
+/// the CSV its `to_csv` writes).
+fn drive_log(
+    py: Python<'_>,
+    log: &Bound<'_, PyAny>,
+    mapping: Option<PathBuf>,
+) -> PyResult<(edrill::calibrate::DriveLog, String)> {
+    use edrill_scenario::drivelog::{load_log, parse_csv_log, parse_mapping};
+    if log.hasattr("to_csv")? && !log.is_instance_of::<pyo3::types::PyString>() {
+        let kwargs = pyo3::types::PyDict::new(py);
+        kwargs.set_item("index", false)?;
+        let text: String = log.call_method("to_csv", (), Some(&kwargs))?.extract()?;
+        let mapping = match mapping {
+            Some(path) => {
+                let shown = path.display().to_string();
+                let text = std::fs::read_to_string(&path)
+                    .map_err(|e| PyValueError::new_err(format!("{shown}: {e}")))?;
+                Some(parse_mapping(&shown, &text).map_err(|e| scenario_error(py, e))?)
+            }
+            None => None,
+        };
+        let name = "<DataFrame>".to_string();
+        let parsed =
+            parse_csv_log(&name, &text, mapping.as_ref()).map_err(|e| scenario_error(py, e))?;
+        return Ok((parsed, name));
+    }
+    let path: PathBuf = log.extract().map_err(|_| {
+        PyValueError::new_err("log: expected a path to a CSV or LAS file, or a pandas DataFrame")
+    })?;
+    let parsed = load_log(&path, mapping.as_deref()).map_err(|e| scenario_error(py, e))?;
+    Ok((parsed, path.display().to_string()))
 }
 
 fn library_or_default(library: Option<PathBuf>) -> PathBuf {

@@ -563,6 +563,14 @@ def test_a_calibration_equals_the_clis(tmp_path):
     assert [p["name"] for p in r["log_passes"]] == ["pilot", "reaming[0]", "pullback"]
     with pytest.raises(ValueError, match=r"--pass reaming\[0\]"):
         edrill.calibrate(str(scenario), str(log))
+    # The log as a pandas DataFrame fits as its file does.
+    import pandas as pd
+    frame = pd.read_csv(log)
+    framed = edrill.calibrate(str(scenario), frame, fit="se", thrust="0 N", pass_="reaming[0]")
+    same({k: v for k, v in framed.items() if k != "log"}, {k: v for k, v in r.items() if k != "log"},
+         "calibrate from a DataFrame")
+    with pytest.raises(ValueError, match="DataFrame"):
+        edrill.calibrate(str(scenario), 42, fit="se")
     # The library: kept from Python, read back by the CLI and by Python alike; a name kept
     # before, and a library or a name that is not there, refused.
     library = tmp_path / "site.sqlite"
