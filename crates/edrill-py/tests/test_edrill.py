@@ -425,15 +425,13 @@ def test_a_new_crossing_equals_the_clis_and_refuses_by_option():
 SWEEP = ROOT / "scenarios" / "sweep.toml"
 
 
-def test_ctrl_c_stops_a_sweep(tmp_path):
-    # 5 000 cases take minutes; SIGINT a second in ends the sweep with KeyboardInterrupt within
-    # a few seconds (the cases running finish, no other starts).
-    spec = tmp_path / "long.toml"
-    spec.write_text(SWEEP.read_text().replace("cases = 200", "cases = 5000"))
+def _interrupted(call):
+    """Runs `call` (Python source) in a child, SIGINTs it 1.5 s in: it must end with
+    KeyboardInterrupt within 30 s."""
     script = (
         "import edrill, sys\n"
         "try:\n"
-        f"    edrill.sweep({str(spec)!r})\n"
+        f"    {call}\n"
         "except KeyboardInterrupt:\n"
         "    sys.exit(42)\n"
         "sys.exit(0)\n"
@@ -443,15 +441,30 @@ def test_ctrl_c_stops_a_sweep(tmp_path):
     import time
     child = subprocess.Popen([sys.executable, "-c", script])
     time.sleep(1.5)
-    sent = time.monotonic()
     child.send_signal(signal.SIGINT)
     try:
         code = child.wait(timeout=30)
     except subprocess.TimeoutExpired:
         child.kill()
-        pytest.fail("the sweep went on after Ctrl-C")
-    assert code == 42, code
-    assert time.monotonic() - sent < 30
+        pytest.fail(f"{call} went on after Ctrl-C")
+    assert code == 42, (call, code)
+
+
+def test_ctrl_c_stops_a_sweep_a_torsion_run_and_the_optimiser(tmp_path):
+    # Each takes far longer than 1.5 s: 5 000 sweep cases (the cases running finish, no other
+    # starts), an hour of a 40-element string (about 6 s here), the optimiser's 3 000 jobs.
+    spec = tmp_path / "long.toml"
+    spec.write_text(SWEEP.read_text().replace("cases = 200", "cases = 5000"))
+    _interrupted(f"edrill.sweep({str(spec)!r})")
+    long = (edrill.example_text("reaming-200m").replace('duration = "60 s"', 'duration = "3600 s"')
+            .replace('output_interval = "0.05 s"', 'output_interval = "10 s"')
+            .replace("elements = 5 ", "elements = 40 "))
+    assert "3600 s" in long and "elements = 40" in long
+    _interrupted(f"edrill.torsion(edrill.parse({long!r}))")
+    optimize = tmp_path / "optimize.toml"
+    text = (ROOT / "scenarios" / "optimize.toml").read_text()
+    optimize.write_text(text.replace("max_evaluations = 120", "max_evaluations = 3000"))
+    _interrupted(f"edrill.optimize({str(optimize)!r})")
 
 
 def test_a_sweep_gives_the_clis_summary_and_its_rows_as_columns(tmp_path):

@@ -32,11 +32,11 @@ pub enum Error {
     #[error(transparent)]
     Model(Box<dyn std::error::Error + Send + Sync>),
     /// The work was stopped from outside (Ctrl-C) before its end.
-    #[error("interrupted after {done} of {total} cases")]
+    #[error("interrupted after {done} of {total} cases or evaluations")]
     Interrupted {
-        /// Cases finished.
+        /// Cases (a sweep's) or evaluations (an optimiser's) finished.
         done: usize,
-        /// Cases in all.
+        /// Cases or evaluations in all (an optimiser's budget).
         total: usize,
     },
     /// Where an inner error happened (a sweep's case, a torsion case). Its message holds the

@@ -165,12 +165,16 @@ pub fn optimize(
         ));
     }
     let count = Counter::new(0usize);
+    let stopped = std::cell::Cell::new(false);
     let progress = std::cell::RefCell::new(progress);
     let optimum = minimize(
         |u| {
             count.set(count.get() + 1);
             let share = count.get() as f64 / o.max_evaluations.max(1) as f64;
-            let _ = progress.borrow_mut().advance(share);
+            if progress.borrow_mut().advance(share).is_break() {
+                stopped.set(true);
+                return Err("stopped from outside (Ctrl-C)".into());
+            }
             let f = evaluate(o, count.get(), u)
                 .map_err(|e| e.to_string())?
                 .figures;
@@ -181,7 +185,14 @@ pub fn optimize(
         },
         &o.start,
         o.max_evaluations,
-    )?;
+    );
+    if stopped.get() {
+        return Err(Error::Interrupted {
+            done: count.get() - 1,
+            total: o.max_evaluations,
+        });
+    }
+    let optimum = optimum?;
     let Evaluated {
         figures: best,
         settings,

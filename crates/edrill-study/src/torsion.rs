@@ -62,9 +62,8 @@ impl Study {
         let s = &self.scenario;
         let case = self.torsion_case()?;
         let input = case.input()?;
-        let run: TorsionRun = simulate_observed(&input, &mut |t| {
-            let _ = progress.advance(t / input.duration);
-        })?;
+        let run: TorsionRun =
+            simulate_observed(&input, &mut |t| progress.advance(t / input.duration))?;
         let (linear, linear_error) = match stability(&input) {
             Ok(s) => (Some(s), None),
             Err(e) => (None, Some(e.to_string())),

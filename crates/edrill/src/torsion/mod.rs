@@ -224,6 +224,12 @@ pub enum TorsionError {
         /// finite).
         residual: f64,
     },
+    /// The run's observer stopped it (Ctrl-C).
+    #[error("stopped at t = {time:.3} s")]
+    Stopped {
+        /// Simulated time reached, s.
+        time: f64,
+    },
     /// The ODE solver failed or the state became non-finite.
     #[error("the solver failed at t = {time:.6} s: {cause}")]
     Solver {

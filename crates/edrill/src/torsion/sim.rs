@@ -14,6 +14,7 @@ use crate::friction::laws::{Contact, FrictionLaw};
 use crate::friction::{StringFriction, StringGeometry, TorqueDragInput, torque_drag};
 use crate::ode;
 use crate::rig::RatedCurve;
+use std::ops::ControlFlow;
 
 /// The string's contact with the bore wall (soft-string torque & drag).
 #[derive(Debug, Clone, PartialEq)]
@@ -1173,10 +1174,11 @@ pub fn simulate(input: &TorsionInput) -> Result<TorsionRun, TorsionError> {
 }
 
 /// As [`simulate`], telling `observer` the simulated time (s) after every solver step (for a
-/// progress bar).
+/// progress bar); the run stops with [`TorsionError::Stopped`] once it answers
+/// [`ControlFlow::Break`] (Ctrl-C).
 pub fn simulate_observed(
     input: &TorsionInput,
-    observer: &mut dyn FnMut(f64),
+    observer: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<TorsionRun, TorsionError> {
     run_system(System::new(input)?, None, observer)
 }
@@ -1185,7 +1187,9 @@ pub fn simulate_observed(
 /// compliant string still takes its normal forces from the table's tensions).
 #[cfg(test)]
 pub(super) fn simulate_direct(input: &TorsionInput) -> Result<TorsionRun, TorsionError> {
-    run_system(System::prepare(input, false)?, None, &mut |_| {})
+    run_system(System::prepare(input, false)?, None, &mut |_| {
+        ControlFlow::Continue(())
+    })
 }
 
 /// Run the model from a given full state (`None`: at rest, the rotary at its prescribed speed).
@@ -1193,13 +1197,15 @@ pub(super) fn simulate_from(
     input: &TorsionInput,
     start: Option<&[f64]>,
 ) -> Result<TorsionRun, TorsionError> {
-    run_system(System::new(input)?, start, &mut |_| {})
+    run_system(System::new(input)?, start, &mut |_| {
+        ControlFlow::Continue(())
+    })
 }
 
 fn run_system(
     system: System,
     start: Option<&[f64]>,
-    observer: &mut dyn FnMut(f64),
+    observer: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<TorsionRun, TorsionError> {
     let input = &system.input;
     let natural_frequencies_hz = input.chain.natural_frequencies()?;
@@ -1239,7 +1245,9 @@ fn run_system(
             let reached = solver.step().map_err(|e| solver_error(solver.time(), e))?;
             steps += 1;
             let t_now = solver.time();
-            observer(t_now);
+            if observer(t_now).is_break() {
+                return Err(TorsionError::Stopped { time: t_now });
+            }
             while next <= t_now + 1e-12 && next <= input.duration + 1e-12 {
                 let y = solver
                     .interpolate(next.min(t_now))
