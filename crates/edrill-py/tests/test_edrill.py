@@ -359,6 +359,22 @@ def test_every_study_command_equals_the_clis_json(example, tmp_path):
         same(function(str(toml)), json.loads(done.stdout), f"{example} {command}")
 
 
+def test_results_make_data_frames_in_one_line(reference, reference_job):
+    # The job's series, the stations along the bore, the plan's rods and a sweep's rows: each
+    # result's shape is a pandas DataFrame's (docs/PYTHON.md shows the lines).
+    pd = pytest.importorskip("pandas")
+    series = pd.DataFrame(reference_job["series"])
+    assert len(series) == len(reference_job["series"]["t_s"]) > 1000
+    assert series["peak_power_w"].max() == pytest.approx(reference_job["peak_power_w"], rel=1e-9)
+    stations = pd.DataFrame(reference.torque_drag()["stations"])
+    assert list(stations.columns)[:2] == ["s_m", "axial_force_n"]
+    rods = pd.DataFrame(edrill.plan("crossing")["rods"])
+    assert rods["rod"].tolist() == list(range(1, len(rods) + 1))
+    r = edrill.sweep(str(SWEEP), shard=(1, 20))
+    rows = pd.DataFrame({c["name"]: c["values"] for c in r["columns"]})
+    assert len(rows) == r["summary"]["cases"] and "energy_kwh" in rows
+
+
 def test_a_scenario_is_changed_by_its_paths_and_written_back(tmp_path):
     # As a sweep sets a parameter: the new scenario is validated, the old one unchanged; a bad
     # path or value is refused at its field; the text written back reads as the same scenario.
