@@ -17,7 +17,7 @@ __all__ = [
     "ModelError", "Scenario", "ScenarioError", "__version__", "battery", "calibrate",
     "calibration", "calibrations", "check", "compare", "envelope", "example", "example_text",
     "examples", "frac_out", "load", "new", "optimize", "parse", "plan", "pullback", "run",
-    "sweep", "torque_drag", "torsion", "track",
+    "report", "sweep", "torque_drag", "torsion", "track",
 ]
 
 class ScenarioError(ValueError):
@@ -231,6 +231,11 @@ def calibrate(
     site, soil, rig, tool (default the scenario's tool) and date (default today), as `--save`.
     Raises ScenarioError for a bad scenario or log, ValueError for a bad option or a name kept
     before."""
+
+def report(scenario: ScenarioLike, *, png: bool = False) -> dict[str, Any]:
+    """The job and every check on one self-contained HTML page (`edrill report`): `html`, the
+    page (the file `edrill report --out` writes); `png`, each figure's PNG bytes by name
+    (power, profile, …) when `png=True`; `warnings`, what `edrill run` warns of."""
 
 def calibrations(library: Optional[str] = None) -> list[dict[str, Any]]:
     """The calibrations kept in a library (`edrill calibrations --json`); default library

@@ -3,7 +3,7 @@
 
 mod cmd;
 mod output;
-mod plot;
+use edrill_report::plot;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -103,6 +103,15 @@ fn detached<T: Send>(
     py: Python<'_>,
     work: impl FnOnce(&mut dyn Progress) -> edrill_study::Result<T> + Send,
 ) -> PyResult<T> {
+    detached_with(py, work, study_error)
+}
+
+/// As [`detached`], for work whose error `refused` turns into Python's.
+fn detached_with<T: Send, E: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&mut dyn Progress) -> Result<T, E> + Send,
+    refused: impl FnOnce(Python<'_>, E) -> PyErr,
+) -> PyResult<T> {
     let (result, raised) = py.detach(|| {
         let mut raised: Option<PyErr> = None;
         let mut last = Instant::now();
@@ -123,7 +132,7 @@ fn detached<T: Send>(
     });
     match (result, raised) {
         (Err(_), Some(e)) => Err(e),
-        (result, _) => result.map_err(|e| study_error(py, e)),
+        (result, _) => result.map_err(|e| refused(py, e)),
     }
 }
 
@@ -680,6 +689,45 @@ fn check<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'
     to_py(py, &r)
 }
 
+/// The job and every check on one self-contained HTML page (`edrill report`): `html`, the
+/// page (the file `edrill report --out` writes); `png`, each figure's PNG by name when
+/// `png=True`; `warnings`, what `edrill run` warns of.
+#[pyfunction]
+#[pyo3(signature = (scenario, *, png=false))]
+fn report<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    png: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let study = study_of(py, scenario)?;
+    let page = detached_with(
+        py,
+        |p| edrill_report::report(&study, p, png),
+        |py, e| match e {
+            edrill_report::Error::Study(e) => study_error(py, e),
+            e => model_error(&e),
+        },
+    )?;
+    let out = pyo3::types::PyDict::new(py);
+    out.set_item("html", page.html)?;
+    let figures = pyo3::types::PyDict::new(py);
+    for f in page.figures {
+        if let Some(bytes) = f.png {
+            figures.set_item(f.id, pyo3::types::PyBytes::new(py, &bytes))?;
+        }
+    }
+    out.set_item("png", figures)?;
+    let warnings: Vec<String> = page
+        .job
+        .report
+        .warnings
+        .iter()
+        .map(|w| w.to_string())
+        .collect();
+    out.set_item("warnings", warnings)?;
+    Ok(out.into_any())
+}
+
 /// What [`sweep`] gives: the summary `edrill sweep --json` prints and the rows as columns.
 #[derive(serde::Serialize)]
 struct SweepTable<'a> {
@@ -938,6 +986,7 @@ fn edrill_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate, m)?)?;
     m.add_function(wrap_pyfunction!(calibrations, m)?)?;
+    m.add_function(wrap_pyfunction!(report, m)?)?;
     m.add_function(wrap_pyfunction!(calibration, m)?)?;
     Ok(())
 }

@@ -359,6 +359,25 @@ def test_every_study_command_equals_the_clis_json(example, tmp_path):
         same(function(str(toml)), json.loads(done.stdout), f"{example} {command}")
 
 
+def test_the_report_is_the_clis_page(tmp_path):
+    # The same page, byte for byte, as `edrill report --out` writes; the PNGs decode to the
+    # figures `--png` writes.
+    out = tmp_path / "crossing.html"
+    figures = tmp_path / "png"
+    toml = tmp_path / "crossing.toml"
+    toml.write_text(edrill.example_text("crossing"))
+    subprocess.run([str(EDRILL), "report", str(toml), "--out", str(out), "--png", str(figures),
+                    "--quiet"], check=True, capture_output=True)
+    page = edrill.report(str(toml), png=True)
+    assert page["html"] == out.read_text()
+    assert sorted(page["png"]) == sorted(p.stem for p in figures.glob("*.png"))
+    for name, data in page["png"].items():
+        assert data == (figures / f"{name}.png").read_bytes(), name
+    assert edrill.report("crossing")["png"] == {}
+    with pytest.raises(edrill.ModelError):
+        edrill.report("reaming-200m")  # no [job] to report on
+
+
 def test_results_make_data_frames_in_one_line(reference, reference_job):
     # The job's series, the stations along the bore, the plan's rods and a sweep's rows: each
     # result's shape is a pandas DataFrame's (docs/PYTHON.md shows the lines).

@@ -2,9 +2,7 @@
 //! of each phase along the bore.
 
 use crate::output::{print_json, write_csv};
-use crate::plot::{Figure, Panel, Series};
 use anyhow::Result;
-use edrill_study::frac_out::FracOutReport;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -23,37 +21,6 @@ pub struct Args {
     pub out: crate::output::Outputs,
 }
 
-/// The limit pressure (for each new hole) and the annular pressure of each phase along the bore.
-pub fn figure(report: &FracOutReport) -> Figure {
-    let result = &report.result;
-    let mut series = Vec::new();
-    for (i, phase) in result.phases.iter().enumerate() {
-        let rows = result.stations.iter().filter(|r| r.phase == phase.phase);
-        if report.new_hole.get(i).copied().unwrap_or(true) {
-            series.push(Series {
-                label: format!("limit pressure, {}", phase.phase),
-                points: rows
-                    .clone()
-                    .filter_map(|r| r.allowable_pressure_pa.map(|p| (r.s_m, p / 1e3)))
-                    .collect(),
-            });
-        }
-        series.push(Series {
-            label: format!("annular pressure, {}", phase.phase),
-            points: rows.map(|r| (r.s_m, r.annular_pressure_pa / 1e3)).collect(),
-        });
-    }
-    Figure::new(
-        format!("Frac-out: {}", report.scenario),
-        "measured length from the rig [m]",
-        vec![Panel {
-            y_label: "pressure [kPa]".into(),
-            y_range: None,
-            series,
-        }],
-    )
-}
-
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
     let study = super::study_or(args.file.as_deref(), "crossing")?;
@@ -65,7 +32,8 @@ pub fn run(args: &Args) -> Result<()> {
         write_csv(path, &result.stations)?;
     }
     if args.out.wants_figure() {
-        args.out.write_figure(&figure(&report))?;
+        args.out
+            .write_figure(&edrill_report::figures::frac_out_figure(&report))?;
     }
     if args.out.json {
         print_json(&report)?;

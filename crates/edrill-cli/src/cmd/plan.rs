@@ -1,10 +1,8 @@
 //! `edrill plan [FILE]`: the rod-by-rod plan, cover and clearances to utilities.
 
 use crate::output::{print_json, write_csv};
-use crate::plot::{Figure, Panel, Series};
 use anyhow::Result;
 use edrill::bore::plan::{ClearanceCheck, RodRow};
-use edrill_study::plan::PlanReport;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -23,105 +21,6 @@ pub struct Args {
     pub out: crate::output::Outputs,
 }
 
-/// A closed polyline around a point (a utility's section), radius at least 0.1 m to be seen.
-fn circle(centre: [f64; 2], diameter: f64) -> Vec<(f64, f64)> {
-    let r = (0.5 * diameter).max(0.1);
-    (0..=24)
-        .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / 24.0;
-            (centre[0] + r * a.cos(), -(centre[1] + r * a.sin()))
-        })
-        .collect()
-}
-
-/// A closed outline at `reach` around a segment (a utility along the profile), in the plot's
-/// coordinates (elevation up).
-fn around_segment(a: [f64; 2], b: [f64; 2], reach: f64) -> Vec<(f64, f64)> {
-    let start = std::f64::consts::FRAC_PI_2 + (b[1] - a[1]).atan2(b[0] - a[0]);
-    // Half a circle round each end, joined by the two sides.
-    let cap = |c: [f64; 2], from: f64| {
-        (0..=12).map(move |k| {
-            let t = from + std::f64::consts::PI * k as f64 / 12.0;
-            (c[0] + reach * t.cos(), -(c[1] + reach * t.sin()))
-        })
-    };
-    let mut out: Vec<(f64, f64)> = cap(a, start)
-        .chain(cap(b, start + std::f64::consts::PI))
-        .collect();
-    out.push(out[0]);
-    out
-}
-
-/// The profile: ground, bore, the soil layers' tops and the utilities.
-pub fn profile_figure(s: &edrill_scenario::Scenario, report: &PlanReport) -> Figure {
-    let result = &report.plan;
-    let input = s.plan_input();
-    let mut series = vec![
-        Series {
-            label: "ground".into(),
-            points: result
-                .profile
-                .iter()
-                .map(|p| (p.horizontal_m, p.ground_elevation_m))
-                .collect(),
-        },
-        Series {
-            label: "bore".into(),
-            points: result
-                .profile
-                .iter()
-                .map(|p| (p.horizontal_m, -p.depth_m))
-                .collect(),
-        },
-    ];
-    for layer in s
-        .crossing
-        .frac_out
-        .iter()
-        .flat_map(|f| &f.soil.layers)
-        .skip(1)
-    {
-        series.push(Series {
-            label: format!("top of {}", layer.name),
-            points: result
-                .profile
-                .iter()
-                .map(|p| (p.horizontal_m, p.ground_elevation_m - layer.top_depth))
-                .collect(),
-        });
-    }
-    for o in &input.obstacles {
-        series.push(Series {
-            label: o.name.clone(),
-            points: match o.end {
-                None => circle(o.start, o.diameter),
-                Some(end) => vec![(o.start[0], -o.start[1]), (end[0], -end[1])],
-            },
-        });
-        // The zone the bore's hole must keep out of: the utility and its required clearance,
-        // which the bore's centreline must clear by half the hole more.
-        let reach = 0.5 * o.diameter + o.required_clearance;
-        if reach > 0.0 {
-            series.push(Series {
-                label: format!("{}: required clearance", o.name),
-                points: match o.end {
-                    None => circle(o.start, 2.0 * reach),
-                    Some(end) => around_segment(o.start, end, reach),
-                },
-            });
-        }
-    }
-    Figure::new(
-        format!("Profile: {}", report.scenario),
-        "horizontal distance from the entry [m]",
-        vec![Panel {
-            y_label: "elevation above the entry [m]".into(),
-            y_range: None,
-            series,
-        }],
-    )
-}
-
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
     let study = super::study(args.file.as_deref())?;
@@ -135,7 +34,8 @@ pub fn run(args: &Args) -> Result<()> {
         write_csv(path, &result.rods)?;
     }
     if args.out.wants_figure() {
-        args.out.write_figure(&profile_figure(s, &report))?;
+        args.out
+            .write_figure(&edrill_report::figures::profile_figure(s, &report))?;
     }
     if args.out.json {
         print_json(&report)?;

@@ -2,10 +2,8 @@
 //! rig's side and the ballast.
 
 use crate::output::{print_json, write_csv};
-use crate::plot::{Figure, Panel, Series};
 use anyhow::Result;
 use edrill::pipe::Stresses;
-use edrill_study::pullback::PullbackReport;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -24,31 +22,6 @@ pub struct Args {
     pub out: crate::output::Outputs,
 }
 
-/// The pull along the bore: F1962's tension and the pull with the hydrokinetic drag.
-pub fn figure(report: &PullbackReport) -> Figure {
-    let series = |label: &str, f: fn(&edrill::pipe::PullRow) -> f64| Series {
-        label: label.into(),
-        points: report
-            .check
-            .profile
-            .iter()
-            .map(|r| (r.pulled_in_m, f(r) / 1e3))
-            .collect(),
-    };
-    Figure::new(
-        format!("Pullback (ASTM F1962): {}", report.scenario),
-        "pipe pulled into the hole [m]",
-        vec![Panel {
-            y_label: "pull [kN]".into(),
-            y_range: None,
-            series: vec![
-                series("F1962 tension", |r| r.tension_n),
-                series("with hydrokinetic drag", |r| r.pull_n),
-            ],
-        }],
-    )
-}
-
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
     let study = super::study_or(args.file.as_deref(), "crossing")?;
@@ -60,7 +33,8 @@ pub fn run(args: &Args) -> Result<()> {
         write_csv(path, &check.profile)?;
     }
     if args.out.wants_figure() {
-        args.out.write_figure(&figure(&report))?;
+        args.out
+            .write_figure(&edrill_report::figures::pullback_figure(&report))?;
     }
     if args.out.json {
         print_json(&report)?;

@@ -1,9 +1,9 @@
 //! `edrill run [FILE] [--out DIR] [--json]`: the whole job, its power profile and energy per phase.
 
 use crate::output::{FileSet, csv_rows, print_json};
-use crate::plot::{Drawing, Figure, Panel, Series};
+use crate::plot::Drawing;
 use anyhow::{Context, Result};
-use edrill::mission::{Ending, JobResult, ProfileStep};
+use edrill::mission::Ending;
 use edrill_study::job::JobStudy;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -135,8 +135,8 @@ fn write_outputs(dir: &Path, ran: &JobStudy, png: bool) -> Result<()> {
     let mut set = FileSet::default();
     set.add(&dir.join("power.csv"), |w| csv_rows(w, &rows))?;
     set.add(&dir.join("phases.csv"), |w| csv_rows(w, &report.phases))?;
-    let mut figures = vec![("power", power_figure(r, name))];
-    if let Some(mast) = mast_figure(r, name) {
+    let mut figures = vec![("power", edrill_report::figures::power_figure(r, name))];
+    if let Some(mast) = edrill_report::figures::mast_figure(r, name) {
         figures.push(("mast", mast));
     }
     for (stem, figure) in &figures {
@@ -152,122 +152,4 @@ fn write_outputs(dir: &Path, ran: &JobStudy, png: bool) -> Result<()> {
         }
     }
     set.commit()
-}
-
-/// At most ~4000 points a line keeps a figure small; a rod-handling dip (about a minute)
-/// stays visible.
-fn stride(r: &JobResult) -> usize {
-    (r.samples.len() / 4000).max(1)
-}
-
-/// Figure 15: the electrical power over the job, in total and by consumer.
-pub fn power_figure(r: &JobResult, name: &str) -> Figure {
-    let line = |label: &str, f: &dyn Fn(&ProfileStep) -> f64| Series {
-        label: label.to_string(),
-        points: r
-            .samples
-            .iter()
-            .step_by(stride(r))
-            .map(|s| (s.t / 3600.0, f(s)))
-            .collect(),
-    };
-    Figure::new(
-        format!("Power: {name}"),
-        "time [h]",
-        vec![
-            Panel {
-                y_label: "electrical power [kW]".into(),
-                y_range: None,
-                series: vec![line("total", &|s| s.power.total() / 1e3)],
-            },
-            Panel {
-                y_label: "power by consumer [kW]".into(),
-                y_range: None,
-                series: vec![
-                    line("rotary", &|s| s.power.rotary / 1e3),
-                    line("pump", &|s| s.power.pump / 1e3),
-                    line("mast", &|s| s.power.mast / 1e3),
-                    line("traction", &|s| s.power.traction / 1e3),
-                    line("drive losses", &|s| s.power.drive_losses / 1e3),
-                ],
-            },
-        ],
-    )
-}
-
-/// Figure 16: the mast's sawtooth over the first hour of the most demanding drilling phase
-/// (`None`: no phase handled rods).
-pub fn mast_figure(r: &JobResult, name: &str) -> Option<Figure> {
-    let i = r
-        .phases
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| p.rods_handled > 0)
-        .max_by(|a, b| a.1.mean_power.total_cmp(&b.1.mean_power))
-        .map(|(i, _)| i)?;
-    let start = r.phases[i].start;
-    let phase = r.phases[i].phase;
-    let window: Vec<&ProfileStep> = r
-        .samples
-        .iter()
-        .filter(|s| s.phase == phase && s.t < start + 3600.0)
-        .collect();
-    let pts = |f: &dyn Fn(&ProfileStep) -> f64| {
-        window
-            .iter()
-            .map(|s| ((s.t - start) / 60.0, f(s)))
-            .collect()
-    };
-    Some(Figure::new(
-        format!(
-            "Mast run, first hour of {}: {name}",
-            edrill_study::job::kebab(&r.phases[i].kind)
-        ),
-        "time from the start of the phase [min]",
-        vec![
-            Panel {
-                y_label: "carriage position [m]".into(),
-                y_range: None,
-                series: vec![Series {
-                    label: "mast".into(),
-                    points: pts(&|s| s.mast_position),
-                }],
-            },
-            Panel {
-                y_label: "tool position [m]".into(),
-                y_range: None,
-                series: vec![Series {
-                    label: "tool".into(),
-                    points: pts(&|s| s.tool_position),
-                }],
-            },
-        ],
-    ))
-}
-
-/// The battery's state of charge over the job (`None`: the job ran without a battery).
-pub fn soc_figure(r: &JobResult, name: &str) -> Option<Figure> {
-    let points: Vec<(f64, f64)> = r
-        .samples
-        .iter()
-        .step_by(stride(r))
-        .filter_map(|s| {
-            s.state_of_charge
-                .map(|soc| ((s.t + s.dt) / 3600.0, 100.0 * soc))
-        })
-        .collect();
-    (!points.is_empty()).then(|| {
-        Figure::new(
-            format!("State of charge: {name}"),
-            "time [h]",
-            vec![Panel {
-                y_label: "state of charge [%]".into(),
-                y_range: Some((0.0, 100.0)),
-                series: vec![Series {
-                    label: "battery".into(),
-                    points,
-                }],
-            }],
-        )
-    })
 }

@@ -1,11 +1,8 @@
 //! `edrill torque-drag [FILE]`: loads along the string and at the rig.
 
 use crate::output::{print_json, write_csv};
-use crate::plot::{Figure, Panel, Series};
 use anyhow::Result;
-use edrill::friction::StationLoad;
 use edrill::units::to_rpm;
-use edrill_study::torque_drag::TorqueDragReport;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -20,37 +17,6 @@ pub struct Args {
     pub out: crate::output::Outputs,
 }
 
-/// Axial force, torque and wall normal force along the string.
-pub fn figure(report: &TorqueDragReport) -> Figure {
-    let series = |label: &str, f: fn(&StationLoad) -> f64| Series {
-        label: label.to_string(),
-        points: report.stations.iter().map(|st| (st.s_m, f(st))).collect(),
-    };
-    Figure::new(
-        format!("Torque & drag: {}", report.scenario),
-        "measured length from the rig [m]",
-        vec![
-            Panel {
-                y_label: "axial force [kN]".into(),
-                y_range: None,
-                series: vec![series("tension (+) / compression (−)", |st| {
-                    st.axial_force_n / 1e3
-                })],
-            },
-            Panel {
-                y_label: "torque [kN·m]".into(),
-                y_range: None,
-                series: vec![series("torque", |st| st.torque_nm / 1e3)],
-            },
-            Panel {
-                y_label: "normal force [N/m]".into(),
-                y_range: None,
-                series: vec![series("wall normal force", |st| st.normal_force_n_per_m)],
-            },
-        ],
-    )
-}
-
 pub fn run(args: &Args) -> Result<()> {
     let mut out = crate::output::stdout();
     let study = super::study(args.file.as_deref())?;
@@ -61,7 +27,8 @@ pub fn run(args: &Args) -> Result<()> {
         write_csv(path, &report.stations)?;
     }
     if args.out.wants_figure() {
-        args.out.write_figure(&figure(&report))?;
+        args.out
+            .write_figure(&edrill_report::figures::torque_drag_figure(&report))?;
     }
     if args.out.json {
         return print_json(&report);

@@ -6,12 +6,17 @@
 //! any [`DrawingBackend`] ([`Drawing`]); [`Drawing::svg`] and [`Drawing::png`] run the same
 //! drawing code on the SVG and the bitmap backend.
 
-use anyhow::{Result, anyhow};
+use crate::{Error, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::sync::Once;
 
 static FONT: Once = Once::new();
+
+/// A plotters error as this crate's.
+pub(crate) fn draw_error(e: impl std::fmt::Display) -> Error {
+    Error::Draw(e.to_string())
+}
 
 pub(crate) fn register_font() {
     FONT.call_once(|| {
@@ -121,10 +126,10 @@ impl Drawing for Figure {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()> {
-        root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
+        root.fill(&WHITE).map_err(draw_error)?;
         let root = root
             .titled(&self.title, ("sans-serif", 22))
-            .map_err(|e| anyhow!("{e}"))?;
+            .map_err(draw_error)?;
         let areas = root.split_evenly((self.panels.len(), 1));
         let (x_lo, x_hi) = range(
             self.panels
@@ -145,13 +150,13 @@ impl Drawing for Figure {
                 .x_label_area_size(40)
                 .y_label_area_size(70)
                 .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)
-                .map_err(|e| anyhow!("{e}"))?;
+                .map_err(draw_error)?;
             chart
                 .configure_mesh()
                 .x_desc(self.x_label.as_str())
                 .y_desc(panel.y_label.as_str())
                 .draw()
-                .map_err(|e| anyhow!("{e}"))?;
+                .map_err(draw_error)?;
             for (i, s) in panel.series.iter().enumerate() {
                 let colour = COLOURS[i % COLOURS.len()];
                 chart
@@ -159,7 +164,7 @@ impl Drawing for Figure {
                         s.points.iter().copied(),
                         colour.stroke_width(2),
                     ))
-                    .map_err(|e| anyhow!("{e}"))?
+                    .map_err(draw_error)?
                     .label(s.label.as_str())
                     .legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
@@ -170,9 +175,9 @@ impl Drawing for Figure {
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
                 .draw()
-                .map_err(|e| anyhow!("{e}"))?;
+                .map_err(draw_error)?;
         }
-        root.present().map_err(|e| anyhow!("{e}"))?;
+        root.present().map_err(draw_error)?;
         Ok(())
     }
 }
