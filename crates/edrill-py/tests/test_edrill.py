@@ -487,18 +487,27 @@ def _interrupted(call):
 
 def test_ctrl_c_stops_a_sweep_a_torsion_run_and_the_optimiser(tmp_path):
     # Each takes far longer than 1.5 s: 5 000 sweep cases (the cases running finish, no other
-    # starts), an hour of a 40-element string (about 6 s here), the optimiser's 3 000 jobs.
+    # starts), a big envelope, an hour of a 40-element string (about 6 s here), the optimiser's jobs with the dynamic string.
     spec = tmp_path / "long.toml"
     spec.write_text(SWEEP.read_text().replace("cases = 200", "cases = 5000"))
     _interrupted(f"edrill.sweep({str(spec)!r})")
+    # An envelope of 400 x 400 points at 200 string lengths (about 10 s here).
+    _interrupted("s = edrill.example('reference').set('envelope.advance_points', 400)"
+                 ".set('envelope.rotary_points', 400); "
+                 "edrill.envelope(s, length=[f'{k} m' for k in range(200)])")
     long = (edrill.example_text("reaming-200m").replace('duration = "60 s"', 'duration = "3600 s"')
             .replace('output_interval = "0.05 s"', 'output_interval = "10 s"')
             .replace("elements = 5 ", "elements = 40 "))
     assert "3600 s" in long and "elements = 40" in long
     _interrupted(f"edrill.torsion(edrill.parse({long!r}))")
+    # The optimiser over the reference job with its dynamic string (seconds a job).
+    dynamic = edrill.example_text("reference").replace('string = "quasi-static"',
+                                                        'string = "dynamic"')
+    assert 'string = "dynamic"' in dynamic
+    (tmp_path / "dynamic.toml").write_text(dynamic)
     optimize = tmp_path / "optimize.toml"
     text = (ROOT / "scenarios" / "optimize.toml").read_text()
-    optimize.write_text(text.replace("max_evaluations = 120", "max_evaluations = 3000"))
+    optimize.write_text(text.replace('scenario = "reference"', 'scenario = "dynamic.toml"'))
     _interrupted(f"edrill.optimize({str(optimize)!r})")
 
 
@@ -543,10 +552,14 @@ def _shard(args):
 def test_a_sweep_over_a_process_pool_gives_the_clis_rows(tmp_path):
     # Three shards in three processes, merged by case number, are the unsharded CLI's rows:
     # the same numbers (1e-12), the same order once sorted.
+    # Spawned, not forked: a child forked from a process whose thread pool has run (any sweep
+    # before) inherits its locks held and hangs.
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
     spec = tmp_path / "small.toml"
     spec.write_text(SWEEP.read_text().replace("cases = 200", "cases = 24"))
-    with ProcessPoolExecutor(max_workers=2) as pool:
+    spawn = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=2, mp_context=spawn) as pool:
         parts = list(pool.map(_shard, [(str(spec), (i, 3)) for i in (1, 2, 3)]))
     merged = {}
     for columns in parts:

@@ -86,7 +86,9 @@ impl Scenario {
         thrusts: Option<&[f64]>,
         lengths: Option<&[f64]>,
     ) -> Option<Result<Vec<OperatingEnvelope>, EnvelopeError>> {
-        self.envelopes_observed(thrusts, lengths, &mut |_| {})
+        self.envelopes_observed(thrusts, lengths, &mut |_| {
+            std::ops::ControlFlow::Continue(())
+        })
     }
 
     /// As [`envelopes`](Self::envelopes), telling `observer` the share done (for a progress bar).
@@ -94,7 +96,7 @@ impl Scenario {
         &self,
         thrusts: Option<&[f64]>,
         lengths: Option<&[f64]>,
-        observer: &mut dyn FnMut(f64),
+        observer: &mut dyn FnMut(f64) -> std::ops::ControlFlow<()>,
     ) -> Option<Result<Vec<OperatingEnvelope>, EnvelopeError>> {
         let power = self.power.as_ref()?;
         let thrusts = thrusts.unwrap_or(&power.envelope.thrusts);

@@ -116,9 +116,7 @@ impl Study {
             quantities(length, Dimension::LENGTH, "200 m", "length")?
         };
         let envelopes: Vec<OperatingEnvelope> = s
-            .envelopes_observed(Some(&thrusts), Some(&lengths), &mut |f| {
-                let _ = progress.advance(f);
-            })
+            .envelopes_observed(Some(&thrusts), Some(&lengths), &mut |f| progress.advance(f))
             .ok_or_else(|| Error::missing(&s.name, "the scenario has no [tool] section"))??;
         let cases = envelopes
             .iter()

@@ -206,6 +206,9 @@ impl Grid {
 /// Why an envelope was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EnvelopeError {
+    /// The sweep's observer stopped it (Ctrl-C).
+    #[error("stopped before the grid's end")]
+    Stopped,
     /// An input is zero, negative, NaN or infinite.
     #[error("{what} must be positive and finite, got {value}")]
     NotPositive {
@@ -582,15 +585,15 @@ impl<'a> Sweep<'a> {
 
     /// Sweeps the grid.
     pub fn run(&self, grid: &Grid) -> Result<OperatingEnvelope, EnvelopeError> {
-        self.run_observed(grid, &mut |_| {})
+        self.run_observed(grid, &mut |_| std::ops::ControlFlow::Continue(()))
     }
 
     /// As [`run`](Self::run), telling `observer` the share of the grid's rows done (for a
-    /// progress bar).
+    /// progress bar); [`EnvelopeError::Stopped`] once it answers `Break` (Ctrl-C).
     pub fn run_observed(
         &self,
         grid: &Grid,
-        observer: &mut dyn FnMut(f64),
+        observer: &mut dyn FnMut(f64) -> std::ops::ControlFlow<()>,
     ) -> Result<OperatingEnvelope, EnvelopeError> {
         for (what, min, max, points) in [
             (
@@ -647,7 +650,9 @@ impl<'a> Sweep<'a> {
         };
         let mut status = Vec::with_capacity(vs.len() * ws.len());
         for (row, &v) in vs.iter().enumerate() {
-            observer(row as f64 / vs.len() as f64);
+            if observer(row as f64 / vs.len() as f64).is_break() {
+                return Err(EnvelopeError::Stopped);
+            }
             // Per row: pump, mast limit, cut powers for a constant efficiency.
             let flow = cut.flow_ratio * self.area * v;
             let pressure = self

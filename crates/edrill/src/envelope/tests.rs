@@ -431,7 +431,12 @@ fn an_observed_sweep_reports_each_row_and_gives_the_same_envelope() {
         ..reference::grid()
     };
     let mut shares = Vec::new();
-    let observed = sweep.run_observed(&grid, &mut |f| shares.push(f)).unwrap();
+    let observed = sweep
+        .run_observed(&grid, &mut |f| {
+            shares.push(f);
+            std::ops::ControlFlow::Continue(())
+        })
+        .unwrap();
     assert_eq!(observed, sweep.run(&grid).unwrap());
     let expected: Vec<f64> = (0..7).map(|i| i as f64 / 7.0).collect();
     assert_eq!(shares, expected);
