@@ -530,19 +530,24 @@ def test_a_sweep_gives_the_clis_summary_and_its_rows_as_columns(tmp_path):
     for name, col in columns.items():
         assert len(col["values"]) == len(rows), name
         for value, row in zip(col["values"], rows):
-            text = row[name]
-            if value is None:
-                assert text == "", name
-            elif isinstance(value, str):
-                assert value == text, name
-            else:
-                assert close(value, float(text), 1e-12), name
+            same_cell(value, row[name], name)
     # Each parameter and result carries its unit; a bad shard or spec is refused in words.
     assert columns["duration_h"]["unit"] == "h"
     with pytest.raises(ValueError, match="1 <= i <= n"):
         edrill.sweep(str(SWEEP), shard=(4, 3))
     with pytest.raises(edrill.ScenarioError):
         edrill.sweep(str(tmp_path / "missing.toml"))
+
+
+def same_cell(value, text, name):
+    """A sweep column's value and its CSV cell: empty for None, the same word, or the same
+    number to 1e-12 (the CSV writes each number's shortest round-trip form)."""
+    if value is None:
+        assert text == "", name
+    elif isinstance(value, str):
+        assert value == text, name
+    else:
+        assert close(value, float(text), 1e-12), name
 
 
 def _shard(args):
@@ -575,13 +580,7 @@ def test_a_sweep_over_a_process_pool_gives_the_clis_rows(tmp_path):
     for row in rows:
         mine = merged[int(row["case"])]
         for name, text in row.items():
-            value = mine[name]
-            if value is None:
-                assert text == "", name
-            elif isinstance(value, str):
-                assert value == text, name
-            else:
-                assert close(value, float(text), 1e-12), name
+            same_cell(mine[name], text, name)
 
 
 def test_the_optimiser_gives_the_clis_report():

@@ -410,14 +410,7 @@ fn job_section(r: &JobResult, report: &JobReport, figures: &mut Figures) -> Resu
             .to_vec(),
         ..Default::default()
     };
-    for (name, e) in [
-        ("rotary", c.rotary),
-        ("mast", c.mast),
-        ("pump", c.pump),
-        ("traction", c.traction),
-        ("auxiliaries", c.auxiliaries),
-        ("drive losses", c.drive_losses),
-    ] {
+    for (name, e) in c.named() {
         consumers
             .rows
             .push(row([name.into(), sig3(e), pct(e / total)]));

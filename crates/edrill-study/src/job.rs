@@ -30,37 +30,6 @@ pub struct PhaseRow {
     pub rods_handled: usize,
 }
 
-/// Energy of each consumer, kWh.
-#[derive(Debug, Clone, Serialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct ConsumersKwh {
-    /// The rotary drive's output.
-    pub rotary: f64,
-    /// The mast drive's output.
-    pub mast: f64,
-    /// The mud pump's output.
-    pub pump: f64,
-    /// The tracks.
-    pub traction: f64,
-    /// Auxiliaries (cooling, control, lights).
-    pub auxiliaries: f64,
-    /// The drives' own losses.
-    pub drive_losses: f64,
-}
-
-impl ConsumersKwh {
-    fn from(c: &Consumers, scale: f64) -> Self {
-        Self {
-            rotary: c.rotary * scale,
-            mast: c.mast * scale,
-            pump: c.pump * scale,
-            traction: c.traction * scale,
-            auxiliaries: c.auxiliaries * scale,
-            drive_losses: c.drive_losses * scale,
-        }
-    }
-}
-
 /// What `edrill run --json` prints: the job's totals, its phases and its consumers. Each
 /// field's name ends in its unit (`_h`, `_kwh`, `_kw`); states of charge are fractions.
 #[derive(Debug, Clone, Serialize)]
@@ -79,7 +48,7 @@ pub struct JobReport {
     /// Peak power, kW.
     pub peak_power_kw: f64,
     /// Energy by consumer (the paper's Figure 18).
-    pub energy_by_consumer_kwh: ConsumersKwh,
+    pub energy_by_consumer_kwh: Consumers,
     /// The battery's nominal energy, kWh.
     pub battery_kwh: f64,
     /// The floating charge while anchored, kW.
@@ -276,7 +245,7 @@ impl Study {
             energy_kwh: r.energy() * kwh,
             mean_power_kw: r.mean_power() / 1e3,
             peak_power_kw: r.peak_power() / 1e3,
-            energy_by_consumer_kwh: ConsumersKwh::from(&r.energy_by_consumer(), kwh),
+            energy_by_consumer_kwh: r.energy_by_consumer().scaled(kwh),
             battery_kwh: s.battery.pack.nominal_energy * kwh,
             charger_kw: s.battery.charger.power / 1e3,
             final_state_of_charge: r.final_state_of_charge(),

@@ -37,17 +37,7 @@ fn figures(r: &JobResult) -> Vec<(String, f64)> {
             r.lowest_state_of_charge().unwrap_or(f64::NAN),
         ),
     ];
-    let consumers = |c: &edrill::mission::Consumers| {
-        [
-            ("rotary", c.rotary),
-            ("mast", c.mast),
-            ("pump", c.pump),
-            ("traction", c.traction),
-            ("auxiliaries", c.auxiliaries),
-            ("drive losses", c.drive_losses),
-        ]
-    };
-    for (name, e) in consumers(&r.energy_by_consumer()) {
+    for (name, e) in r.energy_by_consumer().named() {
         out.push((format!("energy of {name}"), e));
     }
     for p in &r.phases {
@@ -61,7 +51,7 @@ fn figures(r: &JobResult) -> Vec<(String, f64)> {
             (at("busiest hour"), p.busiest_hour_energy.unwrap_or(0.0)),
             (at("rods"), p.rods_handled as f64),
         ]);
-        for (name, e) in consumers(&p.energy_by_consumer) {
+        for (name, e) in p.energy_by_consumer.named() {
             out.push((at(&format!("energy of {name}")), e));
         }
     }

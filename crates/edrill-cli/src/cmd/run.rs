@@ -97,14 +97,7 @@ pub fn run(args: &Args) -> Result<()> {
     let total = report.energy_kwh.max(1e-12);
     writeln!(out)?;
     writeln!(out, "  energy by consumer:")?;
-    for (name, e) in [
-        ("rotary", c.rotary),
-        ("mast", c.mast),
-        ("pump", c.pump),
-        ("traction", c.traction),
-        ("auxiliaries", c.auxiliaries),
-        ("drive losses", c.drive_losses),
-    ] {
+    for (name, e) in c.named() {
         writeln!(
             out,
             "    {name:<13} {e:>8.1} kWh {:>5.1} %",

@@ -7,7 +7,7 @@ use super::state::{Activity, Interruption, PhaseKind};
 use crate::rig::Rig;
 use serde::Serialize;
 
-/// Power (W) or energy (J) of each consumer.
+/// Power (W) or energy (J, or kWh where a field's name says so) of each consumer.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Consumers {
@@ -26,6 +26,30 @@ pub struct Consumers {
 }
 
 impl Consumers {
+    /// Each consumer with its name, in the order tables list them.
+    pub fn named(&self) -> [(&'static str, f64); 6] {
+        [
+            ("rotary", self.rotary),
+            ("mast", self.mast),
+            ("pump", self.pump),
+            ("traction", self.traction),
+            ("auxiliaries", self.auxiliaries),
+            ("drive losses", self.drive_losses),
+        ]
+    }
+
+    /// Every consumer times `factor` (a change of unit).
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self {
+            rotary: self.rotary * factor,
+            mast: self.mast * factor,
+            pump: self.pump * factor,
+            traction: self.traction * factor,
+            auxiliaries: self.auxiliaries * factor,
+            drive_losses: self.drive_losses * factor,
+        }
+    }
+
     /// Sum of the consumers: the electrical draw.
     pub fn total(&self) -> f64 {
         self.rotary + self.mast + self.pump + self.traction + self.auxiliaries + self.drive_losses

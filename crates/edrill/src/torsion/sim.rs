@@ -539,33 +539,26 @@ fn validate(input: &TorsionInput) -> Result<(), TorsionError> {
     for i in 1..=n {
         check_positive("node inertia", input.chain.inertias[i])?;
     }
+    // The rotor's inertia, and with it node 0's.
+    let check_rotor = |inertia: f64| {
+        check_non_negative("rotary inertia", inertia)?;
+        check_positive(
+            "rotary plus string-end inertia",
+            inertia + input.chain.inertias[0],
+        )
+    };
     match input.rotary {
         RotaryDrive::Motor(m) => {
-            check_non_negative("rotary inertia", m.inertia)?;
-            check_positive(
-                "rotary plus string-end inertia",
-                m.inertia + input.chain.inertias[0],
-            )?;
+            check_rotor(m.inertia)?;
             check_non_negative("rotary speed reference", m.speed_reference)?;
             check_non_negative("rotary ramp time", m.ramp_time)?;
             check_non_negative("rotary proportional gain", m.proportional_gain)?;
             check_non_negative("rotary integral gain", m.integral_gain)?;
             check_positive("rotary tracking time", m.tracking_time)?;
         }
-        RotaryDrive::PrescribedSpeed { speed } => {
-            if !speed.is_finite() {
-                return Err(TorsionError::NotPositive {
-                    what: "prescribed speed (finite)",
-                    value: speed,
-                });
-            }
-        }
+        RotaryDrive::PrescribedSpeed { speed } => check_finite("prescribed speed", speed)?,
         RotaryDrive::Torque(d) => {
-            check_non_negative("rotary inertia", d.inertia)?;
-            check_positive(
-                "rotary plus string-end inertia",
-                d.inertia + input.chain.inertias[0],
-            )?;
+            check_rotor(d.inertia)?;
             check_finite("rotary drive torque", d.torque)?;
         }
     }
@@ -595,12 +588,7 @@ fn validate(input: &TorsionInput) -> Result<(), TorsionError> {
             check_positive("back-off time constant", b.time_constant)?;
             check_non_negative("back-off largest reverse feed", b.max_reverse)?;
         }
-        if !m.advance_reference.is_finite() {
-            return Err(TorsionError::NotPositive {
-                what: "advance reference (finite)",
-                value: m.advance_reference,
-            });
-        }
+        check_finite("advance reference", m.advance_reference)?;
     }
     match input.tool {
         ToolLoad::Friction { kinetic_torque } => {
