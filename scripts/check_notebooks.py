@@ -14,7 +14,8 @@ import nbformat
 from nbclient import NotebookClient
 
 root = pathlib.Path(__file__).resolve().parent.parent
-os.environ["EDRILL_BIN"] = sys.argv[1]
+# Absolute: each notebook runs in a folder of its own.
+os.environ["EDRILL_BIN"] = os.path.abspath(sys.argv[1])
 os.environ.setdefault("MPLBACKEND", "Agg")
 notebooks = sorted((root / "docs" / "notebooks").glob("*.ipynb"))
 assert len(notebooks) >= 3, notebooks
