@@ -217,17 +217,8 @@ impl Instance {
             .iter()
             .filter(|x| x.causality == Causality::Parameter && x.kind == Kind::Real)
         {
-            let x = v.real(var.quantity);
-            let below = var.min.is_some_and(|m| x < m);
-            let above = var.max.is_some_and(|m| x > m);
-            if !x.is_finite() || below || above {
-                return Err(format!(
-                    "parameter {} must lie in [{}, {}], got {x}",
-                    var.name,
-                    var.min.map_or("-inf".into(), |m| m.to_string()),
-                    var.max.map_or("inf".into(), |m| m.to_string()),
-                ));
-            }
+            var.check(v.real(var.quantity))
+                .map_err(|e| format!("parameter {e}"))?;
         }
         case.string_length = v.real(Quantity::ToolPosition);
         case.check_in_hole()
@@ -349,17 +340,7 @@ impl Instance {
     pub fn set_real(&mut self, reference: u32, value: f64) -> Result<(), String> {
         let var = Self::variable(reference, Kind::Real)?;
         self.settable(var)?;
-        if !value.is_finite() {
-            return Err(format!("{} must be a finite number, got {value}", var.name));
-        }
-        if var.min.is_some_and(|m| value < m) || var.max.is_some_and(|m| value > m) {
-            return Err(format!(
-                "{} must lie in [{}, {}], got {value}",
-                var.name,
-                var.min.map_or("-inf".into(), |m| m.to_string()),
-                var.max.map_or("inf".into(), |m| m.to_string()),
-            ));
-        }
+        var.check(value)?;
         let old = self.values.clone();
         self.values.set_real(var.quantity, value);
         if var.causality == Causality::Parameter {
@@ -379,15 +360,7 @@ impl Instance {
     pub fn set_integer(&mut self, reference: u32, value: i32) -> Result<(), String> {
         let var = Self::variable(reference, Kind::Integer)?;
         self.settable(var)?;
-        let x = f64::from(value);
-        if var.min.is_some_and(|m| x < m) || var.max.is_some_and(|m| x > m) {
-            return Err(format!(
-                "{} must lie in [{}, {}], got {value}",
-                var.name,
-                var.min.map_or("-inf".into(), |m| m.to_string()),
-                var.max.map_or("inf".into(), |m| m.to_string()),
-            ));
-        }
+        var.check(f64::from(value))?;
         self.values.set_integer(var.quantity, value);
         self.run = None;
         Ok(())

@@ -477,6 +477,28 @@ pub const VARIABLES: &[Variable] = &[
     ),
 ];
 
+impl Variable {
+    /// Refuses `value` when it is not a finite number or lies outside `[min, max]`, naming the
+    /// variable and its range.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        if !value.is_finite() {
+            return Err(format!(
+                "{} must be a finite number, got {value}",
+                self.name
+            ));
+        }
+        if self.min.is_some_and(|m| value < m) || self.max.is_some_and(|m| value > m) {
+            return Err(format!(
+                "{} must lie in [{}, {}], got {value}",
+                self.name,
+                self.min.map_or("-inf".into(), |m| m.to_string()),
+                self.max.map_or("inf".into(), |m| m.to_string()),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// The variable of `reference` and `kind`.
 pub fn find(reference: u32, kind: Kind) -> Option<&'static Variable> {
     VARIABLES
