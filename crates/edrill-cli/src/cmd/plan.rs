@@ -79,6 +79,7 @@ pub fn run(args: &Args) -> Result<()> {
         required_clearance_m,
         s_m,
         short,
+        ..
     } in &result.clearances
     {
         writeln!(

@@ -25,6 +25,16 @@
 //! and where its locate line falls ([`super::locator`]): the cover and the pitch as the
 //! locator reads them, which differ from the true depth where the bore is steep and deep.
 //!
+//! The deviation corridor: at each profile station, how far the hole's centreline may move up
+//! (`up_m`) or down (`down_m`) there before the hole's top reaches the ground or the hole comes
+//! closer to an obstacle than its required clearance. An obstacle excludes the points within
+//! `R = D_hole/2 + d/2 + clearance` of it (of its segment: a capsule, whose chord on the station's
+//! vertical is found from 65 points along it, exact for a point, within `ℓ²/(32768·R)` for a
+//! segment of length ℓ); the corridor is the free stretch of that vertical around the bore. A
+//! drilled path that stays inside it at every station passes the clearance checks and stays in
+//! the ground; 0 where there is no room. The corridor does not bound the bend: a path inside it
+//! still has to bend within the rods' radius, which the rod-by-rod plan checks.
+//!
 //! Left out: a bore that leaves the vertical plane is unrolled onto its plan projection (a
 //! utility's horizontal distance is along that projection), the locator's tolerances, the
 //! driller's steering corrections.
@@ -117,6 +127,12 @@ pub struct ClearanceCheck {
     pub s_m: f64,
     /// The clearance reached is less than the required one.
     pub short: bool,
+    /// Where the obstacle is: `(horizontal distance from the entry, depth below the entry)`, m.
+    pub position_m: [f64; 2],
+    /// The other end of an obstacle that is a segment, m; `None` for a point.
+    pub end_m: Option<[f64; 2]>,
+    /// Its outer diameter, m.
+    pub diameter_m: f64,
 }
 
 /// One point of the profile (for plots).
@@ -131,6 +147,10 @@ pub struct ProfilePoint {
     pub depth_m: f64,
     /// Ground elevation above the entry at this distance, m.
     pub ground_elevation_m: f64,
+    /// How far the centreline may move up here (the deviation corridor, see the module doc), m.
+    pub up_m: f64,
+    /// How far it may move down here, m; `None`: no obstacle below limits it.
+    pub down_m: Option<f64>,
 }
 
 /// The plan.
@@ -242,6 +262,45 @@ fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 }
 
 /// Shortest distance between segments p1p2 and q1q2, and the fraction along p1p2 where it occurs.
+/// The deviation corridor `(up, down)` at horizontal distance `h` where the centreline is at
+/// depth `z` and the ground at `elevation` (see the module doc).
+fn corridor(h: f64, z: f64, elevation: f64, input: &PlanInput) -> (f64, Option<f64>) {
+    let mut up = elevation + z - 0.5 * input.hole_diameter;
+    let mut down: Option<f64> = None;
+    for o in &input.obstacles {
+        let r = 0.5 * (input.hole_diameter + o.diameter) + o.required_clearance;
+        let (q1, q2) = (o.start, o.end.unwrap_or(o.start));
+        let points = if o.end.is_some() { 65 } else { 1 };
+        let (mut top, mut bottom) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..points {
+            let t = if points == 1 {
+                0.0
+            } else {
+                k as f64 / (points - 1) as f64
+            };
+            let (x, d) = (q1[0] + t * (q2[0] - q1[0]), q1[1] + t * (q2[1] - q1[1]));
+            let reach = r * r - (h - x) * (h - x);
+            if reach >= 0.0 {
+                let half = reach.sqrt();
+                top = top.min(d - half);
+                bottom = bottom.max(d + half);
+            }
+        }
+        if top > bottom {
+            continue;
+        }
+        if z <= top {
+            down = Some(down.map_or(top - z, |v: f64| v.min(top - z)));
+        } else if z >= bottom {
+            up = up.min(z - bottom);
+        } else {
+            up = 0.0;
+            down = Some(0.0);
+        }
+    }
+    (up.max(0.0), down.map(|v| v.max(0.0)))
+}
+
 fn segment_segment(p1: [f64; 2], p2: [f64; 2], q1: [f64; 2], q2: [f64; 2]) -> (f64, f64) {
     let (d1, d2) = (cross(q1, q2, p1), cross(q1, q2, p2));
     let (d3, d4) = (cross(p1, p2, q1), cross(p1, p2, q2));
@@ -448,17 +507,25 @@ pub fn plan(input: &PlanInput) -> Result<Plan, PlanError> {
                 required_clearance_m: o.required_clearance,
                 s_m: best.1,
                 short: clearance < o.required_clearance,
+                position_m: o.start,
+                end_m: o.end,
+                diameter_m: o.diameter,
             }
         })
         .collect();
     let profile = fine
         .iter()
         .zip(&horizontal)
-        .map(|(st, &h)| ProfilePoint {
-            s_m: st.s,
-            horizontal_m: h,
-            depth_m: st.z,
-            ground_elevation_m: elevation(h),
+        .map(|(st, &h)| {
+            let (up_m, down_m) = corridor(h, st.z, elevation(h), input);
+            ProfilePoint {
+                s_m: st.s,
+                horizontal_m: h,
+                depth_m: st.z,
+                ground_elevation_m: elevation(h),
+                up_m,
+                down_m,
+            }
         })
         .collect();
     Ok(Plan {
@@ -622,6 +689,81 @@ mod tests {
                 .horizontal_m
         };
         assert!((h_at(c[0].s_m) - 100.0).abs() < 0.11);
+    }
+
+    /// The corridor in closed form under the level run (H = 4 m, flat ground): up is the cover
+    /// less the hole's radius, `H − 0.1`; a point utility at (100, 6.5) with R = 0.1 + 0.15 + 1
+    /// limits down to `6.5 − √(R² − dx²) − H` within R of it and leaves it unbounded beyond
+    /// (absolute 1e-9 m).
+    #[test]
+    fn the_corridor_is_the_room_to_the_ground_and_to_the_clearances() {
+        let d = HddDesign::reference_crossing();
+        let path = d.path().unwrap();
+        let mut i = input(&path);
+        i.obstacles.push(Obstacle {
+            name: "gas".into(),
+            start: [100.0, 6.5],
+            end: None,
+            diameter: 0.3,
+            required_clearance: 1.0,
+        });
+        let plan = plan(&i).unwrap();
+        let r: f64 = 1.25;
+        let level: Vec<_> = plan
+            .profile
+            .iter()
+            .filter(|p| (p.depth_m - 4.0).abs() < 1e-12)
+            .collect();
+        assert!(level.len() > 100);
+        for p in level {
+            assert!((p.up_m - 3.9).abs() < 1e-9, "{p:?}");
+            let dx = p.horizontal_m - 100.0;
+            match p.down_m {
+                Some(down) => {
+                    assert!(dx.abs() <= r);
+                    assert!((down - (6.5 - (r * r - dx * dx).sqrt() - 4.0)).abs() < 1e-9);
+                }
+                None => assert!(dx.abs() > r, "{p:?}"),
+            }
+        }
+        // At the pits the hole is at the ground: no room up.
+        assert_eq!(plan.profile[0].up_m, 0.0);
+    }
+
+    /// The corridor against the clearance check: the utility moved up by the narrowest room
+    /// below the bore, less 1 mm, keeps its clearance; by that room plus 1 mm it is short. For a
+    /// point under the level run, for one under a bend, and for an oblique segment.
+    #[test]
+    fn the_corridor_ends_where_the_clearance_check_fails() {
+        let d = HddDesign::reference_crossing();
+        let path = d.path().unwrap();
+        for (start, end) in [
+            ([100.0, 7.0], None),
+            ([25.0, 6.0], None),
+            ([60.0, 6.5], Some([75.0, 9.0])),
+        ] {
+            let obstacle = |lift: f64| Obstacle {
+                name: "u".into(),
+                start: [start[0], start[1] - lift],
+                end: end.map(|e: [f64; 2]| [e[0], e[1] - lift]),
+                diameter: 0.2,
+                required_clearance: 0.5,
+            };
+            let mut i = input(&path);
+            i.obstacles.push(obstacle(0.0));
+            let room = plan(&i)
+                .unwrap()
+                .profile
+                .iter()
+                .filter_map(|p| p.down_m)
+                .fold(f64::INFINITY, f64::min);
+            assert!(room.is_finite() && room > 0.5, "{start:?}: {room}");
+            for (lift, short) in [(room - 1e-3, false), (room + 1e-3, true)] {
+                i.obstacles[0] = obstacle(lift);
+                let c = &plan(&i).unwrap().clearances[0];
+                assert_eq!(c.short, short, "{start:?} lifted {lift}: {c:?}");
+            }
+        }
     }
 
     #[test]
