@@ -1061,7 +1061,7 @@ impl Job {
         let mut fine_until = f64::NEG_INFINITY;
         let ending = loop {
             let phase_data = &self.phases[state.phase];
-            let answer = observer(JobProgress {
+            let seen = JobProgress {
                 phase: state.phase,
                 phases: plan.len(),
                 phase_fraction: match phase_data {
@@ -1077,7 +1077,8 @@ impl Job {
                     _ => 0.0,
                 },
                 time: t,
-            });
+            };
+            let answer = observer(seen);
             if answer.is_break() {
                 return Err(MissionError::Cancelled { t });
             }
@@ -1087,7 +1088,10 @@ impl Job {
                     (&self.string_model, pass.kind, &dynamic)
                 && progress.tool >= MIN_DYNAMIC_STRING
             {
-                let stroke = self.dynamic_stroke(ds, pass, &progress, t)?;
+                // The observer is asked along the stroke's integration too, so that a stop
+                // does not wait for the whole stroke.
+                let stroke =
+                    self.dynamic_stroke(ds, pass, &progress, t, &mut |_| observer(seen))?;
                 strokes
                     .get_or_insert_with(DynamicStrokes::default)
                     .add(stroke.run.stick_slip_severity, progress.tool);
@@ -1254,8 +1258,12 @@ impl Job {
         pass: &Pass,
         progress: &Progress,
         t: f64,
+        observer: &mut dyn FnMut(f64) -> ControlFlow<()>,
     ) -> Result<DynamicStroke, MissionError> {
-        let bad = |cause: crate::torsion::TorsionError| MissionError::Torsion { t, cause };
+        let bad = |cause: crate::torsion::TorsionError| match cause {
+            crate::torsion::TorsionError::Stopped { .. } => MissionError::Cancelled { t },
+            cause => MissionError::Torsion { t, cause },
+        };
         let area = pass.tool.area().map_err(|e| bad(e.into()))?;
         let w = pass.specific_energy * area * pass.advance / pass.tool_efficiency;
         let mast_cut = pass.thrust * pass.advance;
@@ -1292,7 +1300,8 @@ impl Job {
             duration,
             output_interval: self.control_step.min(duration),
         };
-        let run = crate::torsion::simulate(&case.input().map_err(bad)?).map_err(bad)?;
+        let run = crate::torsion::simulate_observed(&case.input().map_err(bad)?, observer)
+            .map_err(bad)?;
         if run.samples.is_empty() {
             return Err(bad(crate::torsion::TorsionError::Solver {
                 time: 0.0,

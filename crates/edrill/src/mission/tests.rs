@@ -905,3 +905,34 @@ fn an_observer_follows_the_job_and_can_stop_it() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn an_observer_stops_a_dynamic_stroke_inside_its_integration() {
+    // With the dynamic string the observer is also asked along each stroke's torsion run (the
+    // same progress, repeated): answering `Break` there stops the job at that stroke's start,
+    // before the stroke's first sample.
+    let pass = Pass {
+        advance: 0.45 / 60.0,
+        ..ream(10.0)
+    };
+    let mut j = job(vec![Phase::Drilling(pass)]);
+    j.path = first_metres(54.0);
+    j.string_model = StringModel::Dynamic(StringDynamics::reference(3));
+    let mut last: Option<JobProgress> = None;
+    let mut repeats = 0;
+    let stopped = j.simulate_observed(None, &mut |p| {
+        if last == Some(p) {
+            repeats += 1;
+            if repeats == 5 {
+                return ControlFlow::Break(());
+            }
+        }
+        last = Some(p);
+        ControlFlow::Continue(())
+    });
+    match stopped {
+        Err(MissionError::Cancelled { t }) => assert_eq!(Some(t), last.map(|p| p.time)),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(repeats, 5);
+}
