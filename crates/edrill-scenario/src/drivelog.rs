@@ -282,7 +282,7 @@ struct RawMappingFile {
 
 /// Parse a mapping file's text (a `[log]` section).
 pub fn parse_mapping(name: &str, text: &str) -> R<LogMapping> {
-    let src = Source { name, text };
+    let src = Source::new(name, text);
     let raw: RawMappingFile = toml::from_str(text).map_err(|e| src.from_toml(&e))?;
     let mut mapping = LogMapping {
         file: name.to_string(),

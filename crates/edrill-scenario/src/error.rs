@@ -2,6 +2,7 @@
 
 use std::fmt;
 use std::ops::Range;
+use std::path::{Component, Path, PathBuf};
 
 /// A refused scenario: where, which field, and what was expected.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -76,9 +77,61 @@ pub struct Source<'a> {
     pub name: &'a str,
     /// Its whole text.
     pub text: &'a str,
+    /// The folder the files it names must lie in, when it is confined to one
+    /// ([`crate::parse_within`]); `None` lets it name any file.
+    pub within: Option<&'a Path>,
 }
 
-impl Source<'_> {
+impl<'a> Source<'a> {
+    /// A scenario's text, free to name any file.
+    pub fn new(name: &'a str, text: &'a str) -> Self {
+        Source {
+            name,
+            text,
+            within: None,
+        }
+    }
+
+    /// The path of a file the scenario names at `file` (its `field`), relative to `base_dir`;
+    /// refused when the scenario is confined to a folder and the file lies outside it (an
+    /// absolute path, a `..`, or a symbolic link out).
+    pub fn named_file(
+        &self,
+        base_dir: Option<&Path>,
+        file: &toml::Spanned<String>,
+        field: &str,
+    ) -> Result<PathBuf, ScenarioError> {
+        let path = base_dir.unwrap_or(Path::new(".")).join(file.get_ref());
+        let Some(dir) = self.within else {
+            return Ok(path);
+        };
+        let named = Path::new(file.get_ref());
+        let outside = || {
+            self.error(
+                file.span(),
+                field,
+                format!(
+                    "{:?} is outside the folder served: name a file in it, by a path relative to it",
+                    file.get_ref()
+                ),
+            )
+        };
+        if named.is_absolute()
+            || named
+                .components()
+                .any(|c| !matches!(c, Component::Normal(_) | Component::CurDir))
+        {
+            return Err(outside());
+        }
+        // A symbolic link is followed to where it leads; a missing file is refused where it
+        // is read.
+        if let (Ok(real), Ok(dir)) = (path.canonicalize(), dir.canonicalize())
+            && !real.starts_with(dir)
+        {
+            return Err(outside());
+        }
+        Ok(path)
+    }
     /// (line, column), 1-based, of a byte offset.
     pub fn locate(&self, offset: usize) -> (usize, usize) {
         let offset = offset.min(self.text.len());

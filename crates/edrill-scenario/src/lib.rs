@@ -23,6 +23,7 @@
 
 pub mod battery;
 pub mod calibrated;
+pub mod catalogue;
 pub mod compare;
 mod convert;
 pub mod crossing;
@@ -51,7 +52,9 @@ pub use convert::ModelInputError;
 pub use error::{ScenarioError, Source};
 pub use examples::{DEFAULT_EXAMPLE, EXAMPLES, Example, STUDY_EXAMPLES, example, study_example};
 pub(crate) use scenario::read_text;
-pub use scenario::{Bore, Motion, OperatingPoint, Project, Scenario, load, parse_str};
+pub use scenario::{
+    Bore, Motion, OperatingPoint, Project, Scenario, load, parse_str, parse_within,
+};
 pub use text::{Q, QuantityText, Sign};
 pub use torsion::TorsionSpec;
 

@@ -415,7 +415,7 @@ pub(crate) fn load<'a>(
     base_dir: Option<&Path>,
 ) -> Result<Taken<'a>, crate::ScenarioError> {
     let c = raw.get_ref();
-    let file = base_dir.unwrap_or(Path::new(".")).join(c.library.get_ref());
+    let file = src.named_file(base_dir, &c.library, "calibration.library")?;
     let at = |span: std::ops::Range<usize>, field: &str, m: String| src.error(span, field, m);
     if !file.exists() {
         return Err(at(

@@ -149,7 +149,7 @@ fn get<'a>(table: &'a toml::Table, path: &[sweep::Segment]) -> Option<&'a Value>
 
 /// Validate an optimisation's text; `base_dir` resolves the base scenario's file.
 pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Optimization> {
-    let src = Source { name, text };
+    let src = Source::new(name, text);
     let raw: RawOptimization = toml::from_str(text).map_err(|e| src.from_toml(&e))?;
     let objective_span = raw.objective.as_ref().map_or(0..0, Spanned::span);
     let objective = match (

@@ -130,7 +130,9 @@ pub(crate) fn rig(
     })
 }
 
-/// The `[tool]` and `[envelope]` sections, when `[tool]` is given.
+/// The `[tool]` and `[envelope]` sections, when `[tool]` is given; `bore_length` is where
+/// `"end"` lies in the envelope's lengths.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn resolve(
     src: &Source,
     raw: &RawScenario,
@@ -139,12 +141,8 @@ pub(crate) fn resolve(
     soil: Option<Soil>,
     law: CuttingLaw,
     base_dir: Option<&Path>,
+    bore_length: f64,
 ) -> R<Option<PowerSpec>> {
-    let (motion, tool_position, tool_force) = (
-        operation.motion,
-        operation.tool_position,
-        operation.tool_force,
-    );
     let Some(raw_tool) = &raw.tool else {
         if raw.envelope.is_some() {
             return Err(src.error(
@@ -164,9 +162,8 @@ pub(crate) fn resolve(
     let mut envelope = envelope_spec(
         src,
         raw.envelope.as_ref(),
-        motion,
-        tool_position,
-        tool_force,
+        operation,
+        bore_length,
         &raw.operation.get_ref().kind,
     )?;
     if !law.uses_set_thrust() {
@@ -393,7 +390,7 @@ fn tool(src: &Source, raw: &Spanned<RawTool>, base_dir: Option<&Path>) -> R<Tool
         }
         ToolEfficiency::Constant(v)
     } else if let Some(file) = &t.efficiency_map_file {
-        let path = base_dir.unwrap_or(Path::new(".")).join(file.get_ref());
+        let path = src.named_file(base_dir, file, "tool.efficiency_map_file")?;
         let text = crate::limits::read_text(&path)
             .map_err(|m| src.error(file.span(), "tool.efficiency_map_file", m))?;
         let points = crate::files::efficiency_points(&path.display().to_string(), &text)?;
@@ -752,11 +749,11 @@ fn drive(
 fn envelope_spec(
     src: &Source,
     raw: Option<&Spanned<RawEnvelope>>,
-    motion: Motion,
-    tool_position: f64,
-    tool_force: f64,
+    at: &crate::OperatingPoint,
+    bore_length: f64,
     kind: &Spanned<String>,
 ) -> R<EnvelopeSpec> {
+    let (motion, tool_position, tool_force) = (at.motion, at.tool_position, at.tool_force);
     let operation = match motion {
         Motion::Pull => Operation::Reaming,
         Motion::Push => Operation::Pilot,
@@ -820,7 +817,14 @@ fn envelope_spec(
     };
     Ok(EnvelopeSpec {
         thrusts: list(&e.thrust, "thrust", D::FORCE, "20 kN", tool_force.abs())?,
-        lengths: list(&e.lengths, "lengths", D::LENGTH, "200 m", tool_position)?,
+        lengths: match &e.lengths {
+            None => vec![tool_position],
+            Some(qs) => qs
+                .iter()
+                .enumerate()
+                .map(|(i, q)| src.position(q, &format!("envelope.lengths[{i}]"), bore_length))
+                .collect::<R<_>>()?,
+        },
         max_k_power: e.max_k_power.as_ref().map_or(Ok(0.1), |n| {
             src.number(n, "envelope.max_k_power", Sign::Positive, None)
         })?,

@@ -89,8 +89,16 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
     let compare = crate::compare::resolve(src, raw.compare.as_ref())?;
     crate::limits::torsion(src, raw.torsion.as_ref())?;
     let torsion = crate::torsion::resolve(src, raw.torsion.as_ref())?;
-    let power =
-        crate::power::resolve(src, &raw, &operation, &rig, soil.clone(), cutting, base_dir)?;
+    let power = crate::power::resolve(
+        src,
+        &raw,
+        &operation,
+        &rig,
+        soil.clone(),
+        cutting,
+        base_dir,
+        bore.path.length(),
+    )?;
     let ctx = crate::crossing::Ctx::new(fluid_density, &rig.pressure);
     let crossing = crate::crossing::resolve(src, &raw, &bore, rods, &ctx, job.as_ref())?;
     let mut warnings = crossing.warnings.clone();
@@ -453,7 +461,7 @@ fn survey(src: &Source, raw: &Spanned<RawSurvey>, base_dir: Option<&Path>) -> R<
     let (stations, file_name) =
         match (&s.file, &s.stations) {
             (Some(file), None) => {
-                let path = base_dir.unwrap_or(Path::new(".")).join(file.get_ref());
+                let path = src.named_file(base_dir, file, "bore.survey.file")?;
                 let text = crate::limits::read_text(&path)
                     .map_err(|m| src.error(file.span(), "bore.survey.file", m))?;
                 let name = path.display().to_string();
@@ -537,14 +545,21 @@ fn operation(src: &Source, raw: &Spanned<RawOperation>, bore_length: f64) -> R<O
         "pull" => Motion::Pull,
         _ => Motion::Rotate,
     };
-    let tool_position = src.quantity_or(
-        &o.tool_position,
-        "operation.tool_position",
-        D::LENGTH,
-        "200 m",
-        Sign::Positive,
-        bore_length,
-    )?;
+    let tool_position = match &o.tool_position {
+        Some(q) => src.position(q, "operation.tool_position", bore_length)?,
+        None => bore_length,
+    };
+    if tool_position <= 0.0 {
+        let q = o
+            .tool_position
+            .as_ref()
+            .expect("the default is the bore's end");
+        return Err(src.error(
+            q.span(),
+            "operation.tool_position",
+            "the tool must be in the hole: a position after the entry, e.g. \"200 m\" or \"end\"",
+        ));
+    }
     if tool_position > bore_length * (1.0 + 1e-9) {
         let q = o
             .tool_position

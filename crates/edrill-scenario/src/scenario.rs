@@ -148,8 +148,21 @@ pub fn parse_str(
     text: &str,
     base_dir: Option<&Path>,
 ) -> Result<Scenario, ScenarioError> {
-    let src = Source { name, text };
-    let raw: crate::raw::RawScenario = toml::from_str(text).map_err(|e| src.from_toml(&e))?;
+    parse_source(Source::new(name, text), base_dir)
+}
+
+/// Parse a scenario's text whose files must lie in the folder `dir` (a server's): a file it
+/// names outside `dir` (an absolute path, a `..`, a symbolic link out) is refused at its field.
+pub fn parse_within(name: &str, text: &str, dir: &Path) -> Result<Scenario, ScenarioError> {
+    let src = Source {
+        within: Some(dir),
+        ..Source::new(name, text)
+    };
+    parse_source(src, Some(dir))
+}
+
+fn parse_source(src: Source, base_dir: Option<&Path>) -> Result<Scenario, ScenarioError> {
+    let raw: crate::raw::RawScenario = toml::from_str(src.text).map_err(|e| src.from_toml(&e))?;
     crate::resolve::scenario(&src, raw, base_dir)
 }
 

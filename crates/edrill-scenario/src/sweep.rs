@@ -156,15 +156,17 @@ type R<T> = Result<T, ScenarioError>;
 
 /// One segment of a scenario path: a key or an array index.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) enum Segment {
+pub enum Segment {
+    /// A table's key.
     Key(String),
+    /// An array's element, 0-based.
     Index(usize),
     /// `[*]`: every element of an array.
     Each,
 }
 
 /// `job.reaming[0].advance` into its segments; `None` if it is not such a path.
-pub(crate) fn segments(path: &str) -> Option<Vec<Segment>> {
+pub fn segments(path: &str) -> Option<Vec<Segment>> {
     let bare = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
     let mut out = Vec::new();
     for part in path.split('.') {
@@ -515,7 +517,7 @@ pub fn load(path: &Path) -> R<Sweep> {
 
 /// Validate a sweep's text; `base_dir` resolves the base scenario's file.
 pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<Sweep> {
-    let src = Source { name, text };
+    let src = Source::new(name, text);
     let raw: RawSweep = toml::from_str(text).map_err(|e| src.from_toml(&e))?;
     let sampling = match raw
         .sampling

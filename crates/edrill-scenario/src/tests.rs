@@ -278,6 +278,30 @@ fn tool_beyond_the_bore_is_refused() {
 }
 
 #[test]
+fn end_follows_the_bore_as_it_is_reshaped() {
+    // The crossing's tool position and envelope lengths say "end": the bore's measured length
+    // (exactly), before and after the design is shortened; a length past the shortened bore is
+    // refused, and a word other than "end" is refused with what is expected.
+    let text = example("crossing").unwrap().text;
+    let design = "length = \"200 m\", bend_radius";
+    assert!(text.contains(design) && text.contains("tool_position = \"end\""));
+    for length in ["200 m", "120 m"] {
+        let t = text.replace(design, &format!("length = \"{length}\", bend_radius"));
+        let s = parse_str("c.toml", &t, None).unwrap();
+        let end = s.bore.path.length();
+        assert_eq!(s.operation.tool_position, end, "{length}");
+        let lengths = &s.power.as_ref().unwrap().envelope.lengths;
+        assert_eq!(lengths, &vec![0.0, end], "{length}");
+    }
+    let short = text.replace(design, "length = \"120 m\", bend_radius");
+    let e = refuse(&short.replace("tool_position = \"end\"", "tool_position = \"150 m\""));
+    assert_eq!(e.field, "operation.tool_position");
+    let e = refuse(&text.replace("[\"0 m\", \"end\"]", "[\"0 m\", \"the end\"]"));
+    assert_eq!(e.field, "envelope.lengths[1]");
+    assert!(e.message.contains("\"end\""), "{e}");
+}
+
+#[test]
 fn tight_bends_are_warned_about() {
     let s = parse_str(
         "job.toml",
@@ -512,4 +536,37 @@ fn the_job_steps_adaptive_unless_told_fixed() {
     assert_eq!(e.field, "job.stepping");
     assert_eq!(e.line, line_of(&text, "stepping = \"fine\""));
     assert!(e.message.contains("not one of: adaptive, fixed"), "{e}");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_scenario_read_within_a_folder_names_no_file_outside_it() {
+    // A survey file beside the scenario is read; one named by an absolute path, through `..`,
+    // or by a link that leads out is refused at `bore.survey.file` by `parse_within`, and read
+    // by `parse_str` (the command line's, free to name any file).
+    let root = tempfile::tempdir().unwrap();
+    let (inside, outside) = (root.path().join("in"), root.path().join("out"));
+    std::fs::create_dir_all(&inside).unwrap();
+    std::fs::create_dir_all(&outside).unwrap();
+    let survey = "md,inclination,azimuth\n0,90,0\n30,80,0\n60,75,0\n";
+    std::fs::write(inside.join("s.csv"), survey).unwrap();
+    std::fs::write(outside.join("s.csv"), survey).unwrap();
+    std::os::unix::fs::symlink(outside.join("s.csv"), inside.join("link.csv")).unwrap();
+    let text = |file: &str| {
+        format!(
+            "name = \"t\"\n[rig]\npreset = \"reference\"\n[rods]\nlength = \"3 m\"\n\
+             outer_diameter = \"73 mm\"\ninner_diameter = \"54 mm\"\nmaterial = \"steel\"\n\
+             [bore]\nsurvey = {{ file = {file:?} }}\n[soil]\npreset = \"claystone\"\n\
+             [fluid]\ndensity = \"1100 kg/m3\"\n[friction]\nmu = 0.3\nbeta = 0.5\n[operation]\nkind = \"rotate\"\nrotary_speed = \"80 rpm\"\n"
+        )
+    };
+    parse_within("t.toml", &text("s.csv"), &inside).unwrap();
+    parse_within("t.toml", &text("./s.csv"), &inside).unwrap();
+    let absolute = outside.join("s.csv").display().to_string();
+    for file in [absolute.as_str(), "../out/s.csv", "link.csv"] {
+        let e = parse_within("t.toml", &text(file), &inside).unwrap_err();
+        assert_eq!(e.field, "bore.survey.file", "{file}: {e}");
+        assert!(e.message.contains("outside the folder served"), "{e}");
+        parse_str("t.toml", &text(file), Some(&inside)).unwrap();
+    }
 }

@@ -75,6 +75,27 @@ impl Source<'_> {
             .map_err(|e| self.error(q.span(), field, e))
     }
 
+    /// A position along the bore: a length from the entry, or `"end"` for the bore's end
+    /// (`bore_length`), which follows the bore when it is reshaped.
+    pub fn position(&self, q: &Q, field: &str, bore_length: f64) -> Result<f64, ScenarioError> {
+        if q.get_ref().0.trim() == "end" {
+            return Ok(bore_length);
+        }
+        quantity_value(
+            &q.get_ref().0,
+            Dimension::LENGTH,
+            "200 m",
+            Sign::NonNegative,
+        )
+        .map_err(|e| {
+            self.error(
+                q.span(),
+                field,
+                format!("{e}; expected a length from the entry (\"200 m\") or \"end\""),
+            )
+        })
+    }
+
     /// An optional quantity, `default` when absent.
     pub fn quantity_or(
         &self,

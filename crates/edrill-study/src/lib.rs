@@ -93,6 +93,12 @@ impl Study {
         )?))
     }
 
+    /// A scenario's text whose files must lie in the folder `dir` (the planner's): one it names
+    /// outside `dir` is refused at its field.
+    pub fn parse_within(name: &str, text: &str, dir: &Path) -> Result<Self> {
+        Ok(Study::new(edrill_scenario::parse_within(name, text, dir)?))
+    }
+
     /// An embedded example by name (`edrill example` lists them).
     pub fn example(name: &str) -> Result<Self> {
         let e = edrill_scenario::example(name).ok_or_else(|| {
