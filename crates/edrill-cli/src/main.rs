@@ -63,6 +63,8 @@ enum Command {
     Report(cmd::report::Args),
     /// The JSON Schema of a command's --json output.
     Schema(cmd::schema::Args),
+    /// The planner: a local web page over a folder's scenarios, every check's verdict in view.
+    Serve(cmd::serve::Args),
 }
 
 fn main() -> ExitCode {
@@ -91,6 +93,7 @@ fn main() -> ExitCode {
         Some(Command::FracOut(args)) => cmd::frac_out::run(&args),
         Some(Command::Report(args)) => cmd::report::run(&args),
         Some(Command::Schema(args)) => cmd::schema::run(&args),
+        Some(Command::Serve(args)) => cmd::serve::run(&args),
         Some(Command::Calibrate(args)) => cmd::calibrate::run(&args),
         Some(Command::Calibrations(args)) => cmd::calibrations::run(&args),
         Some(Command::Compare(args)) => cmd::compare::run(&args),

@@ -16,6 +16,7 @@ pub mod pullback;
 pub mod report;
 pub mod run;
 pub mod schema;
+pub mod serve;
 pub mod sweep;
 pub mod torque_drag;
 pub mod torsion;
