@@ -77,7 +77,7 @@ def parity(edrill, server, folder, failures):
     examples = [e for e in examples if e not in SPECS]
     if len(examples) < 7:
         failures.append(f"parity: only {examples} listed by `edrill example`")
-    compared = 0
+    compared = refused = 0
     for name in examples:
         text = subprocess.run([edrill, "example", name], capture_output=True, text=True,
                               check=True).stdout
@@ -90,17 +90,21 @@ def parity(edrill, server, folder, failures):
                                        {"scenario": text, "name": f"{name}.toml"})
             answer = json.loads(body)
             if cli.returncode == 2:
-                if status < 400:
-                    failures.append(f"parity {name} {command}: the CLI refused "
-                                    f"({cli.stderr.strip()[:200]}) but the API answered {status}")
+                # Both refuse, in the same words (the CLI names the file by its path).
+                said = cli.stderr.strip().removeprefix("error: ").replace(str(path), f"{name}.toml")
+                message = answer.get("error", {}).get("message") if status >= 400 else None
+                if message != said:
+                    failures.append(f"parity {name} {command}: the CLI refused ({said[:200]}) "
+                                    f"but the API answered {status}: {message}")
+                refused += 1
                 continue
             expected = json.loads(cli.stdout)
             if status != 200 or answer != expected:
                 failures.append(f"parity {name} {command}: API {status} differs from the CLI's "
                                 f"--json: {str(answer)[:300]}")
             compared += 1
-    print(f"check_planner: parity: {compared} answers equal the CLI's --json "
-          f"({len(examples)} examples x {len(COMMANDS)} commands, the rest refused by both)")
+    print(f"check_planner: parity: {compared} answers equal the CLI's --json, {refused} refusals "
+          f"in the CLI's words ({len(examples)} examples x {len(COMMANDS)} commands)")
 
 
 def load(server, failures):
@@ -264,6 +268,10 @@ def browser(chromium, server, folder, shots, failures):
         if page.input_value("#form input[data-path='bore.design.length']") != length:
             failures.append("browser: the reopened file lost the dragged length")
         step("6-reopened")
+        drawn = page.evaluate("['power-over-time', 'soc-over-time'].map("
+                              "id => document.getElementById(id).naturalWidth)")
+        if not all(w > 0 for w in drawn):
+            failures.append(f"browser: the job's figures over time are not drawn: {drawn}")
         # The report, downloaded.
         with page.expect_download(timeout=120000) as d:
             page.click("#report-btn")

@@ -9,6 +9,8 @@ const CHECKS = ["check", "plan", "pullback", "frac-out", "run"];
 
 const doc = { name: "", text: "", etag: null, saved: "", fresh: false };
 let results = {};
+// The last answers kept on view, dimmed, while the scenario does not read.
+let stale = false;
 let fields = [];
 let inflight = null;
 let jobCounter = 0;
@@ -437,24 +439,30 @@ async function recompute() {
       if (a.status === "fulfilled") next[CHECKS[i]] = a.value.answer;
       else if (a.reason.name !== "AbortError") errors.push({ ...a.reason, command: CHECKS[i] });
     });
-    results = next;
     // One located error shown once (every command refuses the same scenario alike).
     const unique = [];
     for (const e of errors) {
       if (!unique.some((u) => u.message === e.message)) unique.push(e);
     }
+    // A scenario that every command refuses keeps the last answers on view, dimmed.
+    stale = unique.length > 0 && Object.keys(next).length === 0 && Object.keys(results).length > 0;
+    if (!stale) results = next;
+    document.body.classList.toggle("stale", stale);
     drawForm(unique.find((e) => e.field));
     showErrors(unique);
     drawAll(unique);
+    if (next.run) drawOverTime(body, signal);
     const ms = performance.now() - started;
     status(unique.length ? `${unique.length} error${unique.length > 1 ? "s" : ""}` : `checked in ${ms.toFixed(0)} ms`, unique.length ? "bad" : "");
   } catch (e) {
     if (e.name === "AbortError") return;
-    fields = [];
-    results = {};
-    drawForm();
+    // A fault of the page itself (not an answer of the API) is logged as one.
+    if (e instanceof Error) console.error(e);
+    // Not TOML: the form and the figures stay as they were, dimmed, until the text reads.
+    stale = true;
+    document.body.classList.add("stale");
     showErrors([e]);
-    drawAll([e]);
+    drawVerdict([e]);
     status("the scenario does not read", "bad");
   } finally {
     clearTimeout(slow);
@@ -496,7 +504,7 @@ function drawAll(errors) {
 
 function drawVerdict(errors) {
   const v = $("verdict");
-  const check = results.check;
+  const check = stale ? null : results.check;
   const findings = $("findings");
   findings.replaceChildren();
   $("job-summary").replaceChildren();
@@ -504,6 +512,7 @@ function drawVerdict(errors) {
   if (!check) {
     v.textContent = errors.length ? "cannot check" : "…";
     v.className = "verdict fail";
+    for (const e of errors) html("li", { class: "fail" }, findings, e.message);
     return;
   }
   v.textContent = check.verdict.toUpperCase().replace(/-/g, " ");
@@ -535,12 +544,32 @@ function drawVerdict(errors) {
 function drawPullback() {
   const p = results.pullback;
   const svg = $("pull-figure");
-  if (!p) return chart(svg, [], {});
+  if (!p) {
+    $("pull-points").replaceChildren();
+    return chart(svg, [], {});
+  }
   const pts = p.profile.map((q) => [q.pulled_in_m, q.pull_n / 1e3]);
   const len = pts.length ? pts[pts.length - 1][0] : 0;
   const series = [{ points: pts, cls: "s1", label: `pull (peak ${(p.peak_pull_n / 1e3).toFixed(1)} kN)` }];
   if (p.breakaway_link_n) series.push({ points: [[0, p.breakaway_link_n / 1e3], [len, p.breakaway_link_n / 1e3]], cls: "limit", label: "the pipe's safe pull" });
   chart(svg, series, { xlabel: "pipe pulled in [m]", ylabel: "kN", ymin: 0 });
+  // The pipe's stresses at A–D (ASTM F1962), each against its allowable.
+  const t = $("pull-points");
+  t.replaceChildren();
+  const head = html("tr", {}, t);
+  for (const h of ["point", "pull [kN]", "tensile / safe [MPa]", "bending strain / allowed", "collapse / allowed [kPa]", ""]) html("th", {}, head, h);
+  for (const q of p.points) {
+    const s = q.stresses;
+    const tr = html("tr", { class: q.pass ? "pass" : "fail" }, t);
+    for (const v of [
+      q.name,
+      (q.pull_n / 1e3).toFixed(1),
+      `${(s.tensile_stress_pa / 1e6).toFixed(2)} / ${(s.safe_pull_stress_pa / 1e6).toFixed(2)}`,
+      `${s.bending_strain.toFixed(4)} / ${s.allowable_bending_strain.toFixed(4)}`,
+      `${(s.external_pressure_pa / 1e3).toFixed(0)} / ${(s.allowable_collapse_pa / 1e3).toFixed(0)}`,
+      q.pass ? "pass" : "FAIL",
+    ]) html("td", {}, tr, v);
+  }
 }
 
 function drawFrac() {
@@ -570,6 +599,20 @@ function drawJob() {
   for (const p of run.phases) {
     const tr = html("tr", {}, t);
     for (const v of [p.name, p.start_h.toFixed(2), p.duration_h.toFixed(2), p.energy_kwh.toFixed(1), p.peak_power_kw.toFixed(1)]) html("td", {}, tr, v);
+  }
+}
+
+// The report's own figures of the job over time, as SVG images (drawn by the server).
+async function drawOverTime(body, signal) {
+  for (const [name, id] of [["power", "power-over-time"], ["soc", "soc-over-time"]]) {
+    const img = $(id);
+    try {
+      const { answer } = await api("POST", `/api/figure/${name}`, body, { signal });
+      img.src = "data:image/svg+xml;base64," + btoa(unescape(encodeURIComponent(answer)));
+      img.hidden = false;
+    } catch (e) {
+      img.hidden = true;
+    }
   }
 }
 

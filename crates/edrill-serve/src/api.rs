@@ -277,8 +277,8 @@ fn not_a_command(name: &str) -> ApiError {
         StatusCode::NOT_FOUND,
         "request",
         format!(
-            "no command {name:?} on /api/: expected one of {}, or check, files, examples, form, \
-             set, new, report, progress",
+            "no command {name:?} on /api/: expected one of {}, or files, examples, catalogue, \
+             form, set, new, report, figure, progress",
             COMMANDS.join(", ")
         ),
     )
@@ -328,6 +328,48 @@ pub async fn report(
         page.html,
     )
         .into_response())
+}
+
+/// `POST /api/figure/<name>`: the job's `power` (by consumer) or `soc` (the battery's state of
+/// charge) over time, as the HTML report draws it, in SVG.
+pub async fn figure(
+    Shared(state): Shared<Arc<State>>,
+    Path(name): Path<String>,
+    job: JobId,
+    Body(request): Body<CommandRequest>,
+) -> Result<Response, ApiError> {
+    use edrill_report::figures::{power_figure, soc_figure};
+    use edrill_report::plot::Drawing;
+    if !["power", "soc"].contains(&name.as_str()) {
+        return Err(ApiError::new(
+            StatusCode::NOT_FOUND,
+            "request",
+            format!("no figure {name:?}: expected power or soc"),
+        ));
+    }
+    let study = request.study(&state)?;
+    let svg = jobs::run(&state, job, move |progress| {
+        let (_, result) = study.simulate(progress)?;
+        let figure = match name.as_str() {
+            "power" => Some(power_figure(&result, study.name())),
+            _ => soc_figure(&result, study.name()),
+        };
+        let figure = figure.ok_or_else(|| {
+            ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "missing",
+                format!(
+                    "{}: the job ran without a battery ([battery])",
+                    study.name()
+                ),
+            )
+        })?;
+        figure
+            .svg()
+            .map_err(|e| ApiError::new(StatusCode::INTERNAL_SERVER_ERROR, "internal", chain(&e)))
+    })
+    .await?;
+    Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())
 }
 
 /// What `POST /api/new` is sent: `edrill new`'s options, as its command line names them.

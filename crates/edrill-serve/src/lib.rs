@@ -251,6 +251,7 @@ pub fn router(state: Arc<State>) -> Router {
         .route("/api/set", post(form::set))
         .route("/api/new", post(api::new))
         .route("/api/report", post(api::report))
+        .route("/api/figure/{name}", post(api::figure))
         .route(
             "/api/progress/{id}",
             get(jobs::progress).delete(jobs::cancel),

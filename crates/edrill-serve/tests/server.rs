@@ -615,3 +615,19 @@ fn many_clients_at_once_are_all_answered() {
     });
     assert_eq!(s.request("GET", "/api/catalogue", &[], "").status, 200);
 }
+
+#[test]
+fn the_jobs_figures_are_the_reports_svg() {
+    let s = start(quick());
+    let body = serde_json::json!({"scenario": crossing()});
+    for name in ["power", "soc"] {
+        let a = s.post(&format!("/api/figure/{name}"), &body);
+        assert_eq!(a.status, 200, "{name}: {}", a.body);
+        assert_eq!(a.header("content-type"), Some("image/svg+xml"));
+        assert!(
+            a.body.starts_with("<svg") && a.body.contains("<text"),
+            "{name}"
+        );
+    }
+    assert_eq!(s.post("/api/figure/torque", &body).status, 404);
+}
