@@ -2,7 +2,8 @@
 
 The outputs are the golden files of crates/edrill-cli/tests/golden (every command on every
 embedded example, recorded by `cargo test`, which checks them against the binary), the JSON
-of `edrill calibrate` on the reference job's own ream, and of `edrill new` for a 150 m crossing. A schema is draft 2020-12, from the study
+of `edrill calibrate` on the reference job's own ream, of `edrill new` for a 150 m crossing, and
+of `edrill design` on its embedded example. A schema is draft 2020-12, from the study
 API's report types (`edrill schema --out docs/schema`); the test `schemas_are_current` checks
 that the files are the binary's. Fails naming the file, the path in it and what the schema says.
 """
@@ -50,6 +51,9 @@ def main():
                                "PE4710 160 SDR11", "--soil", "stiff-clay", "--json", "--quiet"],
                               check=True, capture_output=True, text=True)
         outputs.append(("new (150 m in stiff clay)", "new", json.loads(done.stdout)))
+        done = subprocess.run([edrill, "design", "--json", "--quiet"], check=True,
+                              capture_output=True, text=True)
+        outputs.append(("design (the embedded example)", "design", json.loads(done.stdout)))
     failures = []
     seen = set()
     for name, command, value in outputs:

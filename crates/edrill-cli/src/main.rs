@@ -53,6 +53,8 @@ enum Command {
     Sweep(cmd::sweep::Args),
     /// The settings that minimise the job's duration, energy or cost under its limits.
     Optimize(cmd::optimize::Args),
+    /// The rig's parts from a catalogue for a season of jobs: the cheapest, lightest or a front.
+    Design(cmd::design::Args),
     /// Frac-out: the Delft limit pressure of the soil against the annular pressure per phase.
     FracOut(cmd::frac_out::Args),
     /// Fit the soil's SE per layer and the wall friction μ·β to a drive log, with 95 % intervals.
@@ -99,6 +101,7 @@ fn main() -> ExitCode {
         Some(Command::Compare(args)) => cmd::compare::run(&args),
         Some(Command::Sweep(args)) => cmd::sweep::run(&args),
         Some(Command::Optimize(args)) => cmd::optimize::run(&args),
+        Some(Command::Design(args)) => cmd::design::run(&args),
         None => cmd::run::run(&cmd::run::Args::default()),
     };
     // What is still buffered must reach stdout too, or the command fails.

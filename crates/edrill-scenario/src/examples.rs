@@ -65,6 +65,16 @@ pub const STUDY_EXAMPLES: &[Example] = &[
         summary: "optimisation file: the ream's advance and speed that make the job shortest",
         text: include_str!("../../../scenarios/optimize.toml"),
     },
+    Example {
+        name: "design",
+        summary: "design file: the cheapest rig of the parts catalogue for a season of the reference job",
+        text: include_str!("../../../scenarios/design.toml"),
+    },
+    Example {
+        name: "parts",
+        summary: "the parts catalogue of `edrill design`: drives, pumps, battery modules, chargers",
+        text: include_str!("../../../scenarios/parts.toml"),
+    },
 ];
 
 /// The study file called `name` ([`STUDY_EXAMPLES`]).

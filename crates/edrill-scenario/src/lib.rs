@@ -27,6 +27,7 @@ pub mod catalogue;
 pub mod compare;
 mod convert;
 pub mod crossing;
+pub mod design;
 pub mod drivelog;
 mod error;
 mod examples;

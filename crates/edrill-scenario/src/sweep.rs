@@ -665,7 +665,7 @@ pub(crate) fn base_scenario(
     Ok((name, table, dir))
 }
 
-fn base_text(
+pub(crate) fn base_text(
     src: &Source,
     scenario: &Spanned<String>,
     dir: Option<&Path>,

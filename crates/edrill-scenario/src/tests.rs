@@ -47,7 +47,15 @@ fn every_study_example_parses_on_its_embedded_base() {
     let o =
         crate::optimize::parse("optimize", study_example("optimize").unwrap().text, None).unwrap();
     assert_eq!((o.max_evaluations, o.problem.parameters.len()), (120, 2));
-    assert_eq!(STUDY_EXAMPLES.len(), 2);
+    let d = crate::design::parse("design", study_example("design").unwrap().text, None).unwrap();
+    assert_eq!((d.season.len(), d.season[0].count), (1, 20.0));
+    let parts = crate::design::shipped_catalogue();
+    assert_eq!(
+        (parts.rotary.len(), parts.mast.len(), parts.pumps.len()),
+        (4, 3, 3)
+    );
+    assert_eq!(study_example("parts").unwrap().text, crate::design::PARTS);
+    assert_eq!(STUDY_EXAMPLES.len(), 4);
 }
 
 #[test]

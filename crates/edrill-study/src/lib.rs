@@ -23,6 +23,7 @@ pub mod calibrate;
 pub mod calibrations;
 pub mod check;
 pub mod compare;
+pub mod design;
 pub mod envelope;
 mod error;
 pub mod frac_out;

@@ -25,6 +25,7 @@ pub fn report_schemas() -> Vec<(&'static str, serde_json::Value)> {
         ("frac-out", of::<crate::frac_out::FracOutReport>()),
         ("sweep", of::<crate::sweep::SweepOutput<'static>>()),
         ("optimize", of::<crate::optimize::OptimizeReport>()),
+        ("design", of::<crate::design::DesignReport>()),
         ("calibrate", of::<crate::calibrate::CalibrationReport>()),
     ]
 }

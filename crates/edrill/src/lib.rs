@@ -27,6 +27,7 @@ pub mod battery;
 pub mod bore;
 pub mod calibrate;
 pub mod cutting;
+pub mod design;
 pub mod diesel;
 pub mod envelope;
 pub mod explore;

@@ -26,8 +26,8 @@ pub fn run(args: &Args) -> Result<()> {
             }
             writeln!(
                 out,
-                "Study files (`edrill sweep FILE`, `edrill optimize FILE`; their scenario is \
-                 an embedded example or a file beside them):"
+                "Study files (`edrill sweep FILE`, `edrill optimize FILE`, `edrill design \
+                 FILE`; their scenarios are embedded examples or files beside them):"
             )?;
             for e in STUDY_EXAMPLES {
                 writeln!(out, "  {:<14} {}", e.name, e.summary)?;

@@ -5,6 +5,7 @@ pub mod calibrate;
 pub mod calibrations;
 pub mod check;
 pub mod compare;
+pub mod design;
 pub mod envelope;
 pub mod example;
 pub mod fmu;

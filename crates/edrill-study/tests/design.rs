@@ -1,0 +1,316 @@
+//! `edrill design` against the brute force, against the job run on its own, and its refusals.
+
+use edrill::design::Objective;
+use edrill_scenario::design::{DesignSpec, parse, shipped_catalogue};
+use edrill_study::{Quiet, Study};
+
+fn example() -> DesignSpec {
+    let e = edrill_scenario::study_example("design").unwrap();
+    parse(e.name, e.text, None).unwrap()
+}
+
+/// A catalogue small enough for the brute force: two of each drive (one rotary too weak for
+/// the reference ream with the margin), two pumps, one module up to 4, two chargers.
+fn small() -> DesignSpec {
+    let mut s = example();
+    let c = &mut s.catalogue;
+    keep(&["Table I rotary", "rotary 4 kN m"], &mut c.rotary);
+    keep(&["Table I mast", "mast 80 kN"], &mut c.mast);
+    keep(&["mud pump 200", "mud pump 120"], &mut c.pumps);
+    c.modules.retain(|m| m.name.starts_with("LFP"));
+    c.modules[0].max_count = 4;
+    keep(&["no charger", "10 kW"], &mut c.chargers);
+    s
+}
+
+fn keep<T>(names: &[&str], all: &mut Vec<edrill::design::Part<T>>) {
+    all.retain(|p| names.iter().any(|n| p.name.starts_with(n)));
+    assert_eq!(all.len(), names.len());
+}
+
+fn summary(
+    r: &edrill_study::design::DesignReport,
+) -> Vec<(String, String, String, usize, String, u64)> {
+    r.chosen
+        .iter()
+        .map(|c| {
+            (
+                c.rotary.name.clone(),
+                c.mast.name.clone(),
+                c.pump.clone(),
+                c.modules,
+                c.charger.clone(),
+                c.cost.round() as u64,
+            )
+        })
+        .collect()
+}
+
+/// For one, two and three objectives, the pruned and bisected search chooses what the brute
+/// force of every combination chooses (the same rigs, in the same order), with fewer job runs.
+#[test]
+fn the_search_gives_the_brute_forces_answer() {
+    let mut s = small();
+    s.limits.max_duration = Some(30.0 * 3600.0);
+    for objectives in [
+        vec![Objective::Cost],
+        vec![Objective::Mass],
+        vec![Objective::Energy],
+        vec![Objective::Cost, Objective::Energy],
+        vec![Objective::Mass, Objective::Cost, Objective::Energy],
+    ] {
+        s.objectives = objectives.clone();
+        let fast = edrill_study::design::design(&s, false, &mut Quiet).unwrap();
+        let brute = edrill_study::design::design(&s, true, &mut Quiet).unwrap();
+        assert!(!fast.chosen.is_empty(), "{objectives:?}");
+        assert_eq!(summary(&fast), summary(&brute), "{objectives:?}");
+        assert_eq!(brute.combinations, 2 * 2 * 2 * 4 * 2);
+        assert!(
+            fast.jobs_run < brute.jobs_run,
+            "{} vs {}",
+            fast.jobs_run,
+            brute.jobs_run
+        );
+        // The weak rotary is cut by its envelope, before any job ran on it.
+        assert!(
+            fast.pruned
+                .iter()
+                .any(|p| p.name.starts_with("rotary 4 kN m"))
+        );
+        assert!(brute.pruned.is_empty());
+    }
+}
+
+/// The catalogue's Table I drives are edrill's reference rig; on them, with the reference
+/// scenario's own pump and a 4 × 50 kWh pack and the 10 kW charger (its 200 kWh and 10 kW), the
+/// design's job is `edrill run`'s: the same energy (relative 1e-12) and the season's energy
+/// 20 times it. The margin then comes from the job: the rotary's peak use is what `run` uses.
+#[test]
+fn table_is_rig_does_the_reference_job_as_run_does() {
+    let mut s = example();
+    s.limits = edrill::design::Limits::default();
+    let c = &mut s.catalogue;
+    c.rotary.retain(|p| p.name.starts_with("Table I"));
+    c.mast.retain(|p| p.name.starts_with("Table I"));
+    c.pumps.retain(|p| p.name.starts_with("mud pump 200"));
+    c.modules.retain(|m| m.name.starts_with("LFP"));
+    c.modules[0].max_count = 4;
+    c.chargers.retain(|p| p.name.starts_with("10 kW"));
+    // The same drives to 1e-12 (the catalogue's rpm and m/min parsed, the rig's in code).
+    let reference = edrill::rig::Rig::reference();
+    let same = |a: &edrill::rig::Drive, b: &edrill::rig::Drive| {
+        let (x, y) = (a.output_envelope().unwrap(), b.output_envelope().unwrap());
+        let close = |p: f64, q: f64| (p - q).abs() <= 1e-12 * q.abs();
+        close(x.rated_effort, y.rated_effort)
+            && close(x.base_speed, y.base_speed)
+            && close(x.max_speed, y.max_speed)
+            && a.gearbox == b.gearbox
+            && a.motor_efficiency == b.motor_efficiency
+    };
+    assert!(same(&c.rotary[0].item, &reference.rotary));
+    assert!(same(&c.mast[0].item, &reference.mast));
+    assert!(same(&c.pumps[0].item.drive, &reference.pump_drive));
+    assert_eq!(c.pumps[0].item.pump, reference.pump);
+    // One module of 4 x 50 kWh: the only pack is the reference scenario's 200 kWh.
+    s.catalogue.modules[0].energy *= 4.0;
+    s.catalogue.modules[0].max_count = 1;
+    let run = Study::example("reference")
+        .unwrap()
+        .run(&mut Quiet)
+        .unwrap()
+        .report;
+    let d = edrill_study::design::design(&s, true, &mut Quiet).unwrap();
+    let chosen = &d.chosen[0];
+    assert_eq!(chosen.pack_kwh.round(), 200.0);
+    let job = &chosen.jobs[0];
+    assert!((job.energy_kwh - run.energy_kwh).abs() < 1e-12 * run.energy_kwh);
+    assert!((chosen.season_energy_kwh - 20.0 * run.energy_kwh).abs() < 1e-9 * run.energy_kwh);
+    assert!((job.duration_h - run.duration_h).abs() < 1e-12 * run.duration_h);
+    assert_eq!(
+        job.lowest_state_of_charge.map(|s| (s * 1e9).round()),
+        run.lowest_state_of_charge.map(|s| (s * 1e9).round())
+    );
+    assert!(job.closest_use > 0.5 && job.closest_use <= 1.0, "{job:?}");
+}
+
+/// Feasibility only grows with the pack: on every drive set, module and charger of the small
+/// catalogue the brute force's feasible counts are an upper set (the bisection's premise).
+#[test]
+fn a_larger_pack_never_fails_where_a_smaller_one_does() {
+    let mut s = small();
+    s.limits.min_state_of_charge = 0.3;
+    s.limits.max_mass = None;
+    s.catalogue.chargers.retain(|c| c.name.starts_with("10 kW"));
+    s.catalogue.rotary.retain(|p| p.name.starts_with("Table I"));
+    s.catalogue.mast.retain(|p| p.name.starts_with("Table I"));
+    s.catalogue
+        .pumps
+        .retain(|p| p.name.starts_with("mud pump 200"));
+    s.catalogue.modules[0].max_count = 8;
+    s.objectives = vec![Objective::Cost];
+    let brute = edrill_study::design::design(&s, true, &mut Quiet).unwrap();
+    let fast = edrill_study::design::design(&s, false, &mut Quiet).unwrap();
+    assert_eq!(fast.chosen.len(), 1, "{:?}", brute.failures);
+    assert!(
+        fast.chosen[0].modules > 1,
+        "the limit should need more than one module"
+    );
+    assert_eq!(summary(&fast), summary(&brute));
+    assert_eq!(
+        brute.feasible,
+        8 - fast.chosen[0].modules + 1,
+        "{:?}",
+        brute.failures
+    );
+}
+
+#[test]
+fn bad_design_files_are_refused_at_their_field() {
+    let base = edrill_scenario::study_example("design").unwrap().text;
+    for (from, to, field) in [
+        (
+            "minimize = [\"cost\"]",
+            "minimize = [\"price\"]",
+            "objective.minimize[0]",
+        ),
+        (
+            "minimize = [\"cost\"]",
+            "minimize = [\"cost\", \"cost\"]",
+            "objective.minimize[1]",
+        ),
+        (
+            "minimize = [\"cost\"]",
+            "minimize = []",
+            "objective.minimize",
+        ),
+        (
+            "drive_margin = 0.05",
+            "drive_margin = 1.5",
+            "limits.drive_margin",
+        ),
+        (
+            "min_state_of_charge = 0.1",
+            "min_state_of_charge = -0.1",
+            "limits.min_state_of_charge",
+        ),
+        (
+            "max_mass = \"3 t\"",
+            "max_mass = \"3 kW\"",
+            "limits.max_mass",
+        ),
+        (
+            "max_charger = \"10 kW\"",
+            "max_charger = \"10 m\"",
+            "limits.max_charger",
+        ),
+        ("count = 20", "count = -2", "jobs[0].count"),
+        (
+            "scenario = \"reference\"",
+            "scenario = \"sections-3d\"",
+            "jobs[0].scenario",
+        ),
+        (
+            "scenario = \"reference\"",
+            "scenario = \"nowhere.toml\"",
+            "scenario",
+        ),
+        ("count = 20", "count = 20\nwheels = 4", "jobs"),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let e = parse("d.toml", &base.replacen(from, to, 1), None).unwrap_err();
+        assert!(e.field.starts_with(field), "{to}: {e}");
+        assert!(e.line > 0, "{to}: {e}");
+    }
+    let no_jobs = base
+        .lines()
+        .filter(|l| {
+            !l.starts_with("[[jobs]]") && !l.starts_with("scenario") && !l.starts_with("count")
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_eq!(parse("d.toml", &no_jobs, None).unwrap_err().field, "jobs");
+}
+
+#[test]
+fn bad_catalogues_are_refused_at_their_field() {
+    let mut c = shipped_catalogue();
+    let parts = edrill_scenario::design::PARTS;
+    for (from, to, field) in [
+        (
+            "rated_effort = \"9000 N m\"",
+            "rated_effort = \"9000 kN\"",
+            "rotary[0].rated_effort",
+        ),
+        (
+            "max_speed = \"190 rpm\"",
+            "max_speed = \"20 rpm\"",
+            "rotary[0].max_speed",
+        ),
+        (
+            "max_modules = 8",
+            "max_modules = 0",
+            "battery[0].max_modules",
+        ),
+        (
+            "gear_efficiency = 0.95",
+            "gear_efficiency = 1.5",
+            "rotary[0].gear_efficiency",
+        ),
+        ("price = 14000", "price = -1", "rotary[0].price"),
+        (
+            "max_flow = \"200 L/min\"",
+            "max_flow = \"200 L\"",
+            "pump[0].max_flow",
+        ),
+    ] {
+        assert!(parts.contains(from), "{from}");
+        let e =
+            edrill_scenario::design::add_catalogue("p.toml", &parts.replacen(from, to, 1), &mut c)
+                .unwrap_err();
+        assert_eq!(e.field, field, "{to}: {e}");
+        assert!(e.line > 0);
+    }
+    let e = edrill_scenario::design::add_catalogue("p.toml", "[[rotary]]\nname = \"x\"\n", &mut c)
+        .unwrap_err();
+    assert!(e.message.contains("rated_effort"), "{e}");
+}
+
+/// A catalogue with no part of a kind, a search stopped by its observer: refused in words.
+#[test]
+fn an_empty_catalogue_and_a_stop_are_said() {
+    let mut s = small();
+    s.catalogue.chargers.clear();
+    let e = edrill_study::design::design(&s, false, &mut Quiet).unwrap_err();
+    assert!(e.to_string().contains("no charger"), "{e}");
+    // Only chargers above the sites' supply: none is a candidate.
+    let mut s = small();
+    s.catalogue.chargers.retain(|c| c.item.power > 1e3);
+    s.limits.max_charger = Some(1e3);
+    let e = edrill_study::design::design(&s, false, &mut Quiet).unwrap_err();
+    assert!(e.to_string().contains("within the sites' supply"), "{e}");
+    // A larger supply is never chosen above the limit.
+    let mut s = small();
+    s.limits.max_charger = Some(0.0);
+    s.limits.min_state_of_charge = 0.0;
+    s.limits.max_mass = None;
+    s.catalogue.modules[0].max_count = 8;
+    let r = edrill_study::design::design(&s, false, &mut Quiet).unwrap();
+    assert!(!r.chosen.is_empty(), "{:?}", r.failures);
+    assert!(
+        r.chosen.iter().all(|c| c.charger_kw == 0.0),
+        "{:?}",
+        r.chosen
+    );
+    let s = small();
+    let mut calls = 0;
+    let e = edrill_study::design::design(&s, false, &mut |_: f64| {
+        calls += 1;
+        if calls > 2 {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
+    })
+    .unwrap_err();
+    assert!(e.to_string().contains("stopped after 2 of"), "{e}");
+}

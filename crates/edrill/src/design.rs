@@ -1,0 +1,793 @@
+//! Rig synthesis: the rig's parts chosen from a catalogue for a season of jobs.
+//!
+//! A candidate rig is one rotary drive, one mast drive, one mud pump (with its drive), a pack of
+//! `n` modules of one kind and one charger. It is **feasible** when every job of the season
+//! finishes on it ([`crate::mission`], quasi-static or as its scenario says), within the longest
+//! duration allowed, with the pack never below the lowest state of charge allowed, and the parts
+//! within the largest mass. A drive margin `m` asks every drive and the pump to do each job with
+//! `1 − m` of what they can give: the job is run on the parts derated by `1 − m` (efforts, and
+//! the pump's flow, pressure and power), so a rig that finishes has that margin at every step.
+//!
+//! The objectives are the parts' price, their mass and the season's energy (each job's energy
+//! times its count), one or more: with one the best rig (ties broken by the others in this
+//! order), with more the Pareto front (the rigs no other feasible rig matches or beats on every
+//! objective).
+//!
+//! The search, exact against the brute force of every combination (tested):
+//! - **parts pruned by the envelopes first**: each job is run once on an unlimited rig, which
+//!   gives what it needs at every step (rotary torque at its speed, mast force at its speed,
+//!   flow, pressure and shaft power); a part that falls short of a step any job needs is cut
+//!   before any job runs on it (the needs do not depend on the drives: the quasi-static loads
+//!   follow the commanded speeds);
+//! - **the smallest pack that does**: feasibility grows with the number of modules (a larger
+//!   pack of the same modules never empties sooner, the jobs' durations and energies do not
+//!   depend on it) while price and mass grow, so for each drive set, module and charger only the
+//!   smallest feasible count can be best or on the front; it is found by bisection.
+//!
+//! Left out: combinations that share a motor between drives, inverters as parts of their own,
+//! derating with altitude or temperature, a season's calendar (charging between jobs), the
+//! tracks and their traction motors.
+
+use crate::battery::{Charger, Pack, SocCounter};
+use crate::hydraulics::Pump;
+use crate::mission::{Ending, Job, JobResult};
+use crate::rig::{Drive, DriveCurve, Gearbox, RatedCurve};
+use std::collections::BTreeMap;
+use std::ops::ControlFlow;
+
+/// A part of the catalogue: what it is, its mass and its price.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part<T> {
+    /// Its name in the catalogue.
+    pub name: String,
+    /// The part itself.
+    pub item: T,
+    /// kg.
+    pub mass: f64,
+    /// In the catalogue's currency.
+    pub price: f64,
+    /// Where its figures come from.
+    pub source: String,
+}
+
+/// A mud pump and the drive that turns it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PumpSet {
+    /// The pump's limits and efficiency.
+    pub pump: Pump,
+    /// Its drive (for the electrical input).
+    pub drive: Drive,
+}
+
+/// A battery module: a pack is `count` of them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Module {
+    /// Its name in the catalogue.
+    pub name: String,
+    /// Nominal energy, J.
+    pub energy: f64,
+    /// kg.
+    pub mass: f64,
+    /// In the catalogue's currency.
+    pub price: f64,
+    /// The most modules a pack may hold.
+    pub max_count: usize,
+    /// Where its figures come from.
+    pub source: String,
+}
+
+/// The parts one can buy.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Catalogue {
+    /// Rotary drives, at the spindle.
+    pub rotary: Vec<Part<Drive>>,
+    /// Mast drives, at the carriage.
+    pub mast: Vec<Part<Drive>>,
+    /// Mud pumps with their drives.
+    pub pumps: Vec<Part<PumpSet>>,
+    /// Battery modules.
+    pub modules: Vec<Module>,
+    /// Chargers (the site's supply while anchored).
+    pub chargers: Vec<Part<Charger>>,
+}
+
+/// One job of the season.
+#[derive(Debug, Clone)]
+pub struct SeasonJob {
+    /// Its name (the scenario's).
+    pub name: String,
+    /// The job, whose rig the candidates replace.
+    pub job: Job,
+    /// Its pack, whose chemistry, depth of discharge and efficiencies every size keeps.
+    pub pack: Pack,
+    /// How many of it a season holds.
+    pub count: f64,
+}
+
+/// What a rig must meet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// The longest a job may take, s.
+    pub max_duration: Option<f64>,
+    /// The lowest state of charge a job may leave the pack at, 0 to 1.
+    pub min_state_of_charge: f64,
+    /// Each drive and the pump do every job with `1 − margin` of what they can give.
+    pub drive_margin: f64,
+    /// The heaviest the parts may be, kg.
+    pub max_mass: Option<f64>,
+    /// The largest supply the sites offer, W: a larger charger is not a candidate.
+    pub max_charger: Option<f64>,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_duration: None,
+            min_state_of_charge: 0.0,
+            drive_margin: 0.0,
+            max_mass: None,
+            max_charger: None,
+        }
+    }
+}
+
+/// What the search minimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "kebab-case")]
+pub enum Objective {
+    /// The parts' price.
+    Cost,
+    /// The parts' mass.
+    Mass,
+    /// The season's energy.
+    Energy,
+}
+
+/// A candidate rig: an index into each list of the catalogue and the pack's module count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Choice {
+    /// Into [`Catalogue::rotary`].
+    pub rotary: usize,
+    /// Into [`Catalogue::mast`].
+    pub mast: usize,
+    /// Into [`Catalogue::pumps`].
+    pub pump: usize,
+    /// Into [`Catalogue::modules`].
+    pub module: usize,
+    /// Modules in the pack.
+    pub count: usize,
+    /// Into [`Catalogue::chargers`].
+    pub charger: usize,
+}
+
+/// How close a job came to each limit: the peak of need over capacity (1 = at the limit), on
+/// the parts as bought (not derated).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Use {
+    /// Rotary torque over the envelope's at that speed.
+    pub rotary: f64,
+    /// Mast force over the envelope's at that speed.
+    pub mast: f64,
+    /// Flow over the pump's largest.
+    pub pump_flow: f64,
+    /// Pressure over the pump's largest.
+    pub pump_pressure: f64,
+    /// Shaft power over the pump's largest.
+    pub pump_power: f64,
+}
+
+impl Use {
+    /// The closest limit: its name and its use.
+    pub fn binding(&self) -> (&'static str, f64) {
+        [
+            ("rotary", self.rotary),
+            ("mast", self.mast),
+            ("pump flow", self.pump_flow),
+            ("pump pressure", self.pump_pressure),
+            ("pump power", self.pump_power),
+        ]
+        .into_iter()
+        .fold(
+            ("rotary", f64::NEG_INFINITY),
+            |a, b| if b.1 > a.1 { b } else { a },
+        )
+    }
+}
+
+/// One job on one candidate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JobOutcome {
+    /// The job's name.
+    pub name: String,
+    /// Why the candidate does not do it; `None`: it does.
+    pub failure: Option<String>,
+    /// The job's duration, s.
+    pub duration: f64,
+    /// Its energy, J.
+    pub energy: f64,
+    /// The pack's lowest state of charge.
+    pub lowest_state_of_charge: Option<f64>,
+    /// How close it came to each limit.
+    pub peak_use: Use,
+}
+
+/// A candidate that does every job.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Feasible {
+    /// Its parts.
+    pub choice: Choice,
+    /// The parts' price.
+    pub cost: f64,
+    /// The parts' mass, kg.
+    pub mass: f64,
+    /// The season's energy, J.
+    pub energy: f64,
+    /// Each job on it.
+    pub jobs: Vec<JobOutcome>,
+}
+
+impl Feasible {
+    fn value(&self, o: Objective) -> f64 {
+        match o {
+            Objective::Cost => self.cost,
+            Objective::Mass => self.mass,
+            Objective::Energy => self.energy,
+        }
+    }
+}
+
+/// A part cut by the envelopes before any job ran on it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pruned {
+    /// `rotary`, `mast` or `pump`.
+    pub kind: &'static str,
+    /// The part's name.
+    pub name: String,
+    /// What it falls short of.
+    pub why: String,
+}
+
+/// The search's answer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// The best rig (one objective) or the Pareto front, best first by the first objective.
+    pub chosen: Vec<Feasible>,
+    /// Every feasible candidate the search ran.
+    pub feasible: usize,
+    /// Combinations in the catalogue (every count of every module).
+    pub combinations: usize,
+    /// Candidates whose jobs ran.
+    pub candidates_run: usize,
+    /// Job simulations run (the requirement runs included).
+    pub jobs_run: usize,
+    /// Parts cut by the envelopes.
+    pub pruned: Vec<Pruned>,
+    /// The candidates that ran and failed, by reason.
+    pub failures: BTreeMap<String, usize>,
+}
+
+/// Why a search cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    /// The catalogue has no part of a kind.
+    #[error("the catalogue has no {0}")]
+    NoPart(&'static str),
+    /// An input is out of its range.
+    #[error("{what}: {value} (expected {expected})")]
+    Invalid {
+        /// What.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is expected.
+        expected: &'static str,
+    },
+    /// No job to design for, or no objective.
+    #[error("nothing to design for: {0}")]
+    Empty(&'static str),
+    /// The observer stopped the search.
+    #[error("stopped after {done} of {total} candidates")]
+    Stopped {
+        /// Candidates run.
+        done: usize,
+        /// Candidates to run at most.
+        total: usize,
+    },
+}
+
+/// A drive with every effort times `factor`.
+fn derated(d: &Drive, factor: f64) -> Drive {
+    Drive {
+        motor: d.motor.scaled(1.0, factor),
+        ..d.clone()
+    }
+}
+
+fn derated_pump(p: &Pump, factor: f64) -> Pump {
+    Pump {
+        max_flow: p.max_flow * factor,
+        max_pressure: p.max_pressure * factor,
+        max_power: p.max_power * factor,
+        ..*p
+    }
+}
+
+/// A drive no job can overload (for the requirement runs).
+fn unlimited() -> Drive {
+    Drive::from_output(
+        DriveCurve::ConstantPower(RatedCurve {
+            rated_effort: 1e15,
+            base_speed: 1e6,
+            max_speed: 1e6,
+        }),
+        Gearbox {
+            ratio: 1.0,
+            efficiency: 1.0,
+        },
+        1.0,
+    )
+    .expect("valid")
+}
+
+/// Need over capacity at every step of `r`, for these parts.
+fn peak_use(r: &JobResult, rotary: &Drive, mast: &Drive, pump: &Pump) -> Use {
+    let ratio = |need: f64, capacity: f64| {
+        if need <= 0.0 {
+            0.0
+        } else if capacity > 0.0 {
+            need / capacity
+        } else {
+            f64::INFINITY
+        }
+    };
+    r.samples.iter().fold(Use::default(), |u, s| Use {
+        rotary: u.rotary.max(ratio(
+            s.rig_torque.abs(),
+            rotary.max_output_effort(s.rotary_speed.abs()),
+        )),
+        mast: u.mast.max(ratio(
+            s.rig_force.abs(),
+            mast.max_output_effort(s.axial_speed.abs()),
+        )),
+        pump_flow: u.pump_flow.max(ratio(s.flow, pump.max_flow)),
+        pump_pressure: u
+            .pump_pressure
+            .max(ratio(s.pump_pressure, pump.max_pressure)),
+        pump_power: u.pump_power.max(ratio(
+            s.flow * s.pump_pressure / pump.efficiency,
+            pump.max_power,
+        )),
+    })
+}
+
+/// Above this use a part is short (a hair over 1, for the steps' rounding).
+const SHORT: f64 = 1.0 + 1e-9;
+
+/// The candidates' search (see the module doc). `prune = false` runs the brute force: every
+/// combination, every count. `observer` is told the share of candidates done and may stop it.
+pub fn design(
+    season: &[SeasonJob],
+    catalogue: &Catalogue,
+    limits: &Limits,
+    objectives: &[Objective],
+    prune: bool,
+    observer: &mut dyn FnMut(f64) -> ControlFlow<()>,
+) -> Result<Design, DesignError> {
+    validate(season, catalogue, limits, objectives)?;
+    let keep = 1.0 - limits.drive_margin;
+    let mut jobs_run = 0;
+    let mut pruned = Vec::new();
+    let (mut rotary, mut mast, mut pumps): (Vec<usize>, Vec<usize>, Vec<usize>) = (
+        (0..catalogue.rotary.len()).collect(),
+        (0..catalogue.mast.len()).collect(),
+        (0..catalogue.pumps.len()).collect(),
+    );
+    if prune {
+        let mut needs = Vec::with_capacity(season.len());
+        for j in season {
+            let mut free = j.job.clone();
+            free.rig.rotary = unlimited();
+            free.rig.mast = unlimited();
+            free.rig.pump = Pump {
+                max_flow: 1e9,
+                max_pressure: 1e15,
+                max_power: 1e15,
+                ..free.rig.pump
+            };
+            jobs_run += 1;
+            // A run that fails even so needs at least what it reached: pruning stays sound.
+            if let Ok(r) = free.simulate(None) {
+                needs.push((j.name.as_str(), r));
+            }
+        }
+        let mut cut =
+            |kind: &'static str, name: &str, use_of: &dyn Fn(&JobResult) -> (f64, &'static str)| {
+                for (job, r) in &needs {
+                    let (u, what) = use_of(r);
+                    if u > SHORT {
+                        pruned.push(Pruned {
+                            kind,
+                            name: name.to_string(),
+                            why: format!(
+                                "{job} needs {:.0} % of its {what}{}",
+                                100.0 * u,
+                                if keep < 1.0 {
+                                    format!(" with the {:.0} % margin", 100.0 * limits.drive_margin)
+                                } else {
+                                    String::new()
+                                }
+                            ),
+                        });
+                        return false;
+                    }
+                }
+                true
+            };
+        let none = Pump {
+            max_flow: f64::INFINITY,
+            max_pressure: f64::INFINITY,
+            max_power: f64::INFINITY,
+            efficiency: 1.0,
+        };
+        let free = unlimited();
+        rotary.retain(|&i| {
+            let p = &catalogue.rotary[i];
+            let d = derated(&p.item, keep);
+            cut("rotary", &p.name, &|r| {
+                (peak_use(r, &d, &free, &none).rotary, "rotary torque")
+            })
+        });
+        mast.retain(|&i| {
+            let p = &catalogue.mast[i];
+            let d = derated(&p.item, keep);
+            cut("mast", &p.name, &|r| {
+                (peak_use(r, &free, &d, &none).mast, "mast force")
+            })
+        });
+        pumps.retain(|&i| {
+            let p = &catalogue.pumps[i];
+            let pump = derated_pump(&p.item.pump, keep);
+            cut("pump", &p.name, &|r| {
+                let u = peak_use(r, &free, &free, &pump);
+                let (what, v) = [
+                    ("flow", u.pump_flow),
+                    ("pressure", u.pump_pressure),
+                    ("power", u.pump_power),
+                ]
+                .into_iter()
+                .fold(("flow", 0.0), |a, b| if b.1 > a.1 { b } else { a });
+                (
+                    v,
+                    match what {
+                        "flow" => "pump flow",
+                        "pressure" => "pump pressure",
+                        _ => "pump power",
+                    },
+                )
+            })
+        });
+    }
+    let combinations = catalogue.rotary.len()
+        * catalogue.mast.len()
+        * catalogue.pumps.len()
+        * catalogue.chargers.len()
+        * catalogue.modules.iter().map(|m| m.max_count).sum::<usize>();
+    let chargers: Vec<usize> = (0..catalogue.chargers.len())
+        .filter(|&c| {
+            limits
+                .max_charger
+                .is_none_or(|max| catalogue.chargers[c].item.power <= max)
+        })
+        .collect();
+    if chargers.is_empty() {
+        return Err(DesignError::NoPart("charger within the sites' supply"));
+    }
+    let mut groups = Vec::new();
+    for &r in &rotary {
+        for &m in &mast {
+            for &p in &pumps {
+                for k in 0..catalogue.modules.len() {
+                    for &c in &chargers {
+                        groups.push((r, m, p, k, c));
+                    }
+                }
+            }
+        }
+    }
+    let total = groups.len();
+    let mut feasible = Vec::new();
+    let mut failures: BTreeMap<String, usize> = BTreeMap::new();
+    let mut candidates_run = 0;
+    for (g, &(r, m, p, k, c)) in groups.iter().enumerate() {
+        if observer(g as f64 / total.max(1) as f64).is_break() {
+            return Err(DesignError::Stopped { done: g, total });
+        }
+        let choice = |count| Choice {
+            rotary: r,
+            mast: m,
+            pump: p,
+            module: k,
+            count,
+            charger: c,
+        };
+        let mut run = |count: usize| {
+            let (out, ran) = evaluate(season, catalogue, limits, choice(count));
+            jobs_run += ran;
+            candidates_run += usize::from(ran > 0);
+            out
+        };
+        let max = catalogue.modules[k].max_count;
+        if prune {
+            // The smallest feasible count, by bisection over 1..=max.
+            let (mut lo, mut hi) = (1, max);
+            let mut best: Option<Feasible> = None;
+            let mut last_failure = None;
+            while lo <= hi {
+                let mid = (lo + hi) / 2;
+                match run(mid) {
+                    Ok(f) => {
+                        best = Some(f);
+                        hi = mid - 1;
+                    }
+                    Err(why) => {
+                        last_failure = Some(why);
+                        lo = mid + 1;
+                    }
+                }
+            }
+            match best {
+                Some(f) => feasible.push(f),
+                None => {
+                    *failures
+                        .entry(last_failure.unwrap_or_default())
+                        .or_default() += 1
+                }
+            }
+        } else {
+            for count in 1..=max {
+                match run(count) {
+                    Ok(f) => feasible.push(f),
+                    Err(why) => *failures.entry(why).or_default() += 1,
+                }
+            }
+        }
+    }
+    let _ = observer(1.0);
+    let chosen = choose(&feasible, objectives);
+    Ok(Design {
+        chosen,
+        feasible: feasible.len(),
+        combinations,
+        candidates_run,
+        jobs_run,
+        pruned,
+        failures,
+    })
+}
+
+fn validate(
+    season: &[SeasonJob],
+    catalogue: &Catalogue,
+    limits: &Limits,
+    objectives: &[Objective],
+) -> Result<(), DesignError> {
+    for (kind, n) in [
+        ("rotary drive", catalogue.rotary.len()),
+        ("mast drive", catalogue.mast.len()),
+        ("pump", catalogue.pumps.len()),
+        ("battery module", catalogue.modules.len()),
+        ("charger", catalogue.chargers.len()),
+    ] {
+        if n == 0 {
+            return Err(DesignError::NoPart(kind));
+        }
+    }
+    if season.is_empty() {
+        return Err(DesignError::Empty("no job"));
+    }
+    if objectives.is_empty() {
+        return Err(DesignError::Empty("no objective"));
+    }
+    let invalid = |what, value, expected| {
+        Err(DesignError::Invalid {
+            what,
+            value,
+            expected,
+        })
+    };
+    if !(0.0..1.0).contains(&limits.drive_margin) {
+        return invalid("drive margin", limits.drive_margin, "from 0 to less than 1");
+    }
+    if !(0.0..=1.0).contains(&limits.min_state_of_charge) {
+        return invalid(
+            "lowest state of charge",
+            limits.min_state_of_charge,
+            "from 0 to 1",
+        );
+    }
+    for j in season {
+        if !(j.count.is_finite() && j.count > 0.0) {
+            return invalid("a job's count", j.count, "a positive number");
+        }
+    }
+    for m in &catalogue.modules {
+        if m.max_count == 0 {
+            return invalid("a module's largest count", 0.0, "at least 1");
+        }
+    }
+    Ok(())
+}
+
+/// Runs every job on `choice`: the feasible candidate, or why not; and how many jobs ran.
+fn evaluate(
+    season: &[SeasonJob],
+    catalogue: &Catalogue,
+    limits: &Limits,
+    choice: Choice,
+) -> (Result<Feasible, String>, usize) {
+    let keep = 1.0 - limits.drive_margin;
+    let (rotary, mast, pump) = (
+        &catalogue.rotary[choice.rotary],
+        &catalogue.mast[choice.mast],
+        &catalogue.pumps[choice.pump],
+    );
+    let (module, charger) = (
+        &catalogue.modules[choice.module],
+        &catalogue.chargers[choice.charger],
+    );
+    let n = choice.count as f64;
+    let cost = rotary.price + mast.price + pump.price + n * module.price + charger.price;
+    let mass = rotary.mass + mast.mass + pump.mass + n * module.mass + charger.mass;
+    if let Some(max) = limits.max_mass
+        && mass > max
+    {
+        return (Err(format!("heavier than {max:.0} kg")), 0);
+    }
+    let mut jobs = Vec::with_capacity(season.len());
+    let mut energy = 0.0;
+    for (ran, j) in season.iter().enumerate() {
+        let mut job = j.job.clone();
+        job.rig.rotary = derated(&rotary.item, keep);
+        job.rig.mast = derated(&mast.item, keep);
+        job.rig.pump = derated_pump(&pump.item.pump, keep);
+        job.rig.pump_drive = pump.item.drive.clone();
+        let pack = j.pack.with_nominal_energy(n * module.energy);
+        let failed = |why: String| (Err(format!("{}: {why}", j.name)), ran + 1);
+        let mut soc = match SocCounter::new(&pack, charger.item, 1.0) {
+            Ok(s) => s,
+            Err(e) => return failed(e.to_string()),
+        };
+        let r = match job.simulate(Some(&mut soc)) {
+            Ok(r) => r,
+            Err(e) => return failed(e.to_string()),
+        };
+        if let Ending::Interrupted(why) = &r.ending {
+            return failed(crate::explore::reason_kind(why).to_string());
+        }
+        let lowest = r.lowest_state_of_charge();
+        if let Some(max) = limits.max_duration
+            && r.duration() > max
+        {
+            return failed(format!("longer than {:.1} h", max / 3600.0));
+        }
+        if lowest.is_some_and(|s| s < limits.min_state_of_charge) {
+            return failed(format!(
+                "the pack below {:.0} %",
+                100.0 * limits.min_state_of_charge
+            ));
+        }
+        energy += j.count * r.energy();
+        jobs.push(JobOutcome {
+            name: j.name.clone(),
+            failure: None,
+            duration: r.duration(),
+            energy: r.energy(),
+            lowest_state_of_charge: lowest,
+            peak_use: peak_use(&r, &rotary.item, &mast.item, &pump.item.pump),
+        });
+    }
+    let ran = jobs.len();
+    (
+        Ok(Feasible {
+            choice,
+            cost,
+            mass,
+            energy,
+            jobs,
+        }),
+        ran,
+    )
+}
+
+/// The best (one objective) or the Pareto front (several), best first by the first objective.
+pub fn choose(feasible: &[Feasible], objectives: &[Objective]) -> Vec<Feasible> {
+    let order = |a: &Feasible, b: &Feasible| {
+        let keys = |f: &Feasible| -> Vec<f64> {
+            objectives
+                .iter()
+                .copied()
+                .chain([Objective::Cost, Objective::Mass, Objective::Energy])
+                .map(|o| f.value(o))
+                .collect()
+        };
+        keys(a)
+            .iter()
+            .zip(keys(b))
+            .map(|(x, y)| x.total_cmp(&y))
+            .find(|o| o.is_ne())
+            .unwrap_or_else(|| a.choice.cmp(&b.choice))
+    };
+    let mut chosen: Vec<Feasible> = if objectives.len() == 1 {
+        feasible
+            .iter()
+            .min_by(|a, b| order(a, b))
+            .cloned()
+            .into_iter()
+            .collect()
+    } else {
+        let values = |f: &Feasible| objectives.iter().map(|&o| f.value(o)).collect::<Vec<_>>();
+        pareto_front(&feasible.iter().map(values).collect::<Vec<_>>())
+            .into_iter()
+            .map(|i| feasible[i].clone())
+            .collect()
+    };
+    chosen.sort_by(order);
+    chosen
+}
+
+/// The indices of the points no other point matches or beats on every coordinate while beating
+/// it on one (minimising); of equal points, the first.
+pub fn pareto_front(points: &[Vec<f64>]) -> Vec<usize> {
+    let dominates = |a: &[f64], b: &[f64]| {
+        a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+    };
+    (0..points.len())
+        .filter(|&i| {
+            !points
+                .iter()
+                .enumerate()
+                .any(|(j, q)| dominates(q, &points[i]) || (j < i && q == &points[i]))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// Over 200 seeds of random points in 2 and 3 objectives: no point of the front is
+    /// dominated by any point, and every point off the front is dominated by or equal to one
+    /// on it.
+    #[test]
+    fn the_pareto_front_is_the_non_dominated_set() {
+        for seed in 0..200u64 {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let dims = 2 + (seed % 2) as usize;
+            let points: Vec<Vec<f64>> = (0..40)
+                .map(|_| (0..dims).map(|_| rng.random_range(0..8) as f64).collect())
+                .collect();
+            let front = pareto_front(&points);
+            let dominates = |a: &[f64], b: &[f64]| {
+                a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+            };
+            assert!(!front.is_empty());
+            for &i in &front {
+                assert!(
+                    points.iter().all(|q| !dominates(q, &points[i])),
+                    "seed {seed}"
+                );
+            }
+            for i in (0..points.len()).filter(|i| !front.contains(i)) {
+                assert!(
+                    front
+                        .iter()
+                        .any(|&f| dominates(&points[f], &points[i]) || points[f] == points[i]),
+                    "seed {seed}: {i} is neither on the front nor beaten by it"
+                );
+            }
+        }
+    }
+}
