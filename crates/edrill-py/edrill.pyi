@@ -15,7 +15,8 @@ import numpy.typing as npt
 __version__: str
 __all__ = [
     "ModelError", "Scenario", "ScenarioError", "__version__", "battery", "calibrate",
-    "calibration", "calibrations", "check", "compare", "envelope", "example", "example_text",
+    "calibration", "calibrations", "check", "compare", "design", "envelope", "example",
+    "example_text",
     "examples", "frac_out", "load", "new", "optimize", "parse", "plan", "pullback", "run",
     "report", "sweep", "torque_drag", "torsion", "track",
 ]
@@ -146,7 +147,8 @@ def examples() -> list[str]:
     """The embedded examples' names."""
 
 def example_text(name: str) -> str:
-    """The TOML text of an embedded example, to edit and `parse`."""
+    """The TOML text of an embedded example, or of a study file (`sweep`, `optimize`, `design`,
+    `parts`), to edit and `parse` (or write to a file)."""
 
 ScenarioLike = Union[Scenario, str, os.PathLike[str]]
 """A `Scenario`, an embedded example's name, a path to a TOML file, or TOML text."""
@@ -248,6 +250,12 @@ def calibration(name: str, library: Optional[str] = None) -> dict[str, Any]:
 def optimize(spec: str) -> dict[str, Any]:
     """The optimiser over an optimisation file (`edrill optimize SPEC --json`). Raises
     ScenarioError for a bad file, ValueError when the scenario's own settings are not feasible."""
+
+def design(spec: Optional[str] = None, *, brute_force: bool = False) -> dict[str, Any]:
+    """The rig's parts from the parts catalogue for a season of jobs (`edrill design SPEC
+    --json`): the best rig or the Pareto front, the parts cut, why the others failed. `spec`: a
+    design file's path; None, the embedded `design` example. Raises ScenarioError for a bad
+    file or catalogue, ModelError when the search cannot run."""
 
 def new(
     *,

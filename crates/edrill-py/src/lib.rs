@@ -536,10 +536,12 @@ fn examples() -> Vec<&'static str> {
     edrill_scenario::EXAMPLES.iter().map(|e| e.name).collect()
 }
 
-/// The text of an embedded example (to edit and `parse`).
+/// The text of an embedded example or study file (`sweep`, `optimize`, `design`, `parts`), to
+/// edit and `parse`.
 #[pyfunction]
 fn example_text(name: &str) -> PyResult<&'static str> {
     edrill_scenario::example(name)
+        .or_else(|| edrill_scenario::study_example(name))
         .map(|e| e.text)
         .ok_or_else(|| PyValueError::new_err(format!("no embedded example {name:?}")))
 }
@@ -924,6 +926,28 @@ fn optimize<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, PyAny>> 
     to_py(py, &report)
 }
 
+/// The rig's parts from the catalogue for a season of jobs (`edrill design SPEC --json`):
+/// `spec` a design file's path, or None for the embedded `design` example; `brute_force` runs
+/// every combination.
+#[pyfunction]
+#[pyo3(signature = (spec=None, *, brute_force=false))]
+fn design<'py>(
+    py: Python<'py>,
+    spec: Option<PathBuf>,
+    brute_force: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let spec = match spec {
+        Some(path) => edrill_scenario::design::load(&path),
+        None => {
+            let e = edrill_scenario::study_example("design").expect("embedded");
+            edrill_scenario::design::parse(e.name, e.text, None)
+        }
+    }
+    .map_err(|e| scenario_error(py, e))?;
+    let report = detached(py, |p| edrill_study::design::design(&spec, brute_force, p))?;
+    to_py(py, &report)
+}
+
 /// A new crossing from its length, depth, pipe and soil, sized and checked (`edrill new
 /// --json`); the options as `edrill new` names them.
 #[pyfunction]
@@ -984,6 +1008,7 @@ fn edrill_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(new, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(design, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate, m)?)?;
     m.add_function(wrap_pyfunction!(calibrations, m)?)?;
     m.add_function(wrap_pyfunction!(report, m)?)?;

@@ -592,6 +592,19 @@ def test_the_optimiser_gives_the_clis_report():
     assert r["optimum"]["objective"] <= r["start"]["objective"]
 
 
+def test_the_design_gives_the_clis_report(tmp_path):
+    # The embedded example and a file of it: the CLI's JSON, and a bad objective refused at its
+    # field.
+    r = edrill.design()
+    assert json.loads(json.dumps(r)) == cli("design", "--json", "--quiet")
+    assert r["chosen"] and not r["brute_force"]
+    spec = tmp_path / "design.toml"
+    spec.write_text(edrill.example_text("design").replace('["cost"]', '["price"]'))
+    with pytest.raises(edrill.ScenarioError) as e:
+        edrill.design(str(spec))
+    assert e.value.field == "objective.minimize[0]"
+
+
 def test_a_calibration_equals_the_clis(tmp_path):
     # The reference job under the paper's law logs its own power; its ream window is fitted the
     # same by both faces (parity to 1e-12), and a wrong fit's name is refused with the list.
