@@ -28,8 +28,10 @@ use edrill::soils::{SoilLibrary, clay_ground};
 use edrill::units::{Dimension as D, closest};
 use serde::Serialize;
 
-/// What `edrill new` is told, as written: each a quantity with its unit or a name.
-#[derive(Debug, Clone, Default)]
+/// What `edrill new` is told, as written: each a quantity with its unit or a name (also from
+/// JSON, as the planner's `POST /api/new` sends it).
+#[derive(Debug, Clone, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CrossingWords {
     /// The scenario's name; default from the length and the pipe.
     pub name: Option<String>,

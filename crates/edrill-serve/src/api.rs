@@ -175,30 +175,6 @@ struct EnvelopeOptions {
     length: Vec<String>,
 }
 
-/// `battery`'s options.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-struct BatteryOptions {
-    mean_load: Option<String>,
-    season: Option<usize>,
-    rest_days: usize,
-    end_of_life: f64,
-    site_supply: Option<String>,
-}
-
-impl Default for BatteryOptions {
-    fn default() -> Self {
-        // The command line's defaults.
-        BatteryOptions {
-            mean_load: None,
-            season: None,
-            rest_days: 1,
-            end_of_life: 0.8,
-            site_supply: None,
-        }
-    }
-}
-
 /// A command's options from JSON: `null` or `{}` for none; an unknown option is refused.
 fn options<T: DeserializeOwned + Default>(command: &str, value: Value) -> Result<T, ApiError> {
     if value.is_null() {
@@ -258,14 +234,7 @@ pub fn compute(
             to_json(study.envelope(&o.thrust, &o.length, progress)?.report)
         }
         "battery" => {
-            let o: BatteryOptions = options(command, opts)?;
-            let o = edrill_study::battery::BatteryOptions {
-                mean_load: o.mean_load,
-                season: o.season,
-                rest_days: o.rest_days,
-                end_of_life: o.end_of_life,
-                site_supply: o.site_supply,
-            };
+            let o: edrill_study::battery::BatteryOptions = options(command, opts)?;
             to_json(study.battery(&o, progress)?)
         }
         other => Err(not_a_command(other)),
@@ -372,40 +341,12 @@ pub async fn figure(
     Ok(([(header::CONTENT_TYPE, "image/svg+xml")], svg).into_response())
 }
 
-/// What `POST /api/new` is sent: `edrill new`'s options, as its command line names them.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NewRequest {
-    length: String,
-    depth: String,
-    pipe: String,
-    soil: String,
-    name: Option<String>,
-    entry_angle: Option<String>,
-    exit_angle: Option<String>,
-    groundwater: Option<String>,
-    exit_zone: Option<String>,
-    rig: Option<String>,
-}
-
 /// `POST /api/new`: what `edrill new --json` prints (the new scenario's text in `toml`).
 pub async fn new(
     Shared(state): Shared<Arc<State>>,
     job: JobId,
-    Body(r): Body<NewRequest>,
+    Body(words): Body<edrill_scenario::new_crossing::CrossingWords>,
 ) -> Result<Json<Value>, ApiError> {
-    let words = edrill_scenario::new_crossing::CrossingWords {
-        name: r.name,
-        length: r.length,
-        depth: r.depth,
-        pipe: r.pipe,
-        soil: r.soil,
-        entry_angle: r.entry_angle,
-        exit_angle: r.exit_angle,
-        groundwater: r.groundwater,
-        exit_zone: r.exit_zone,
-        rig: r.rig,
-    };
     let report = jobs::run(&state, job, move |progress| {
         let r = edrill_study::new::new_crossing(&words, progress)?;
         serde_json::to_value(r).map_err(|e| {

@@ -22,7 +22,8 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// What `edrill battery` is asked, as its options give it.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct BatteryOptions {
     /// Make the tables for this constant mean load instead of the job, e.g. "25 kW".
     pub mean_load: Option<String>,
