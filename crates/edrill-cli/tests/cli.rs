@@ -171,6 +171,9 @@ fn every_command_s_help_has_an_example_that_names_the_command() {
         "calibrations",
         "report",
         "schema",
+        "serve",
+        "design",
+        "new",
     ];
     for command in commands {
         let out = common::edrill(&[command, "--help"]);
@@ -306,4 +309,46 @@ fn a_contractor_goes_from_an_empty_folder_to_a_checked_crossing_and_its_report()
     assert_eq!(out.status.code(), Some(1));
     assert!(bad.exists());
     assert!(String::from_utf8_lossy(&out.stdout).contains("FAIL  frac-out"));
+}
+
+/// `edrill design` in 3 shards kept with `--out` and merged with `--merge` reports what the
+/// unsharded run reports (its job runs aside: each shard runs the jobs' needs once); a folder
+/// missing a shard, a shard of another search, and a shard without `--out` are refused.
+#[test]
+fn design_shards_merge_into_the_unsharded_search() {
+    let whole = json(&["design", "--json", "--quiet"]);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    for i in 1..=3 {
+        let shard = format!("{i}/3");
+        let o = edrill(&["design", "--shard", &shard, "--out", out, "--quiet"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let merged = json(&["design", "--merge", out, "--json", "--quiet"]);
+    for key in [
+        "chosen",
+        "feasible",
+        "pruned",
+        "failures",
+        "combinations",
+        "candidates_run",
+        "shard",
+    ] {
+        assert_eq!(merged[key], whole[key], "{key}");
+    }
+    assert_eq!(
+        merged["jobs_run"].as_u64().unwrap(),
+        whole["jobs_run"].as_u64().unwrap() + 2
+    );
+    let refused = |args: &[&str], words: &str| {
+        let o = edrill(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(words), "{args:?}: {err}");
+    };
+    refused(&["design", "--merge", out, "--brute-force"], "not of");
+    std::fs::remove_file(dir.path().join("design-0002-of-0003.json")).unwrap();
+    refused(&["design", "--merge", out], "are not 1 to 3");
+    refused(&["design", "--shard", "2/3"], "give --out DIR");
+    refused(&["design", "--shard", "4/3", "--out", out], "1 ≤ i ≤ n");
 }

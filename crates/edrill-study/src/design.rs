@@ -126,6 +126,8 @@ pub struct DesignReport {
     pub feasible: usize,
     /// Whether the search ran every combination (`--brute-force`).
     pub brute_force: bool,
+    /// The shard reported, `[i, n]` (`[1, 1]`: the whole search, run or merged).
+    pub shard: (usize, usize),
     /// Parts the envelopes cut.
     pub pruned: Vec<PrunedPart>,
     /// Why the other candidates failed.
@@ -189,37 +191,66 @@ pub fn design(
     brute_force: bool,
     progress: &mut dyn Progress,
 ) -> Result<DesignReport> {
-    let d: Design = edrill::design::design(
+    let d = search(spec, brute_force, (1, 1), progress)?;
+    Ok(report(spec, &d, brute_force))
+}
+
+/// One shard `(i, n)` of the search: the model's answer, to keep and [`merge`] with the others.
+pub fn search(
+    spec: &DesignSpec,
+    brute_force: bool,
+    shard: (usize, usize),
+    progress: &mut dyn Progress,
+) -> Result<Design> {
+    edrill::design::design(
         &spec.season,
         &spec.catalogue,
         &spec.limits,
         &spec.objectives,
-        !brute_force,
+        edrill::design::Search {
+            prune: !brute_force,
+            shard,
+        },
         &mut |f| progress.advance(f),
     )
-    .map_err(|e| Error::Model(Box::new(e)))?;
-    Ok(DesignReport {
+    .map_err(|e| Error::Model(Box::new(e)))
+}
+
+/// The shards of one search as the whole search (every shard once), reported.
+pub fn merge(spec: &DesignSpec, shards: Vec<Design>, brute_force: bool) -> Result<DesignReport> {
+    let whole = edrill::design::merge(shards, &spec.objectives)
+        .map_err(|why| Error::invalid("--merge", why))?;
+    Ok(report(spec, &whole, brute_force))
+}
+
+/// What `edrill design --json` prints for a search's answer.
+pub fn report(spec: &DesignSpec, d: &Design, brute_force: bool) -> DesignReport {
+    DesignReport {
         name: spec.name.clone(),
         objectives: spec.objectives.clone(),
         chosen: d.chosen.iter().map(|f| rig(&spec.catalogue, f)).collect(),
         combinations: d.combinations,
         candidates_run: d.candidates_run,
         jobs_run: d.jobs_run,
-        feasible: d.feasible,
+        feasible: d.candidates.len(),
         brute_force,
+        shard: d.shard,
         pruned: d
             .pruned
-            .into_iter()
+            .iter()
             .map(|p| PrunedPart {
-                kind: p.kind.to_string(),
-                name: p.name,
-                why: p.why,
+                kind: p.kind.clone(),
+                name: p.name.clone(),
+                why: p.why.clone(),
             })
             .collect(),
         failures: d
             .failures
-            .into_iter()
-            .map(|(reason, candidates)| Failure { reason, candidates })
+            .iter()
+            .map(|(reason, &candidates)| Failure {
+                reason: reason.clone(),
+                candidates,
+            })
             .collect(),
-    })
+    }
 }

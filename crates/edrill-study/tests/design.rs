@@ -133,6 +133,36 @@ fn table_is_rig_does_the_reference_job_as_run_does() {
     assert!(job.closest_use > 0.5 && job.closest_use <= 1.0, "{job:?}");
 }
 
+/// The search in 2 and 3 shards, merged, is the whole search: the same rigs chosen, the same
+/// candidates, failures and parts cut; a shard missing or given twice is refused.
+#[test]
+fn shards_merged_are_the_whole_search() {
+    let s = small();
+    for brute in [false, true] {
+        let whole = edrill_study::design::search(&s, brute, (1, 1), &mut Quiet).unwrap();
+        for n in [2, 3] {
+            let shards: Vec<_> = (1..=n)
+                .map(|i| edrill_study::design::search(&s, brute, (i, n), &mut Quiet).unwrap())
+                .collect();
+            let merged = edrill::design::merge(shards.clone(), &s.objectives).unwrap();
+            assert_eq!(merged.chosen, whole.chosen, "{n} shards, brute {brute}");
+            let mut expected = whole.candidates.clone();
+            expected.sort_by_key(|f| f.choice);
+            assert_eq!(merged.candidates, expected);
+            assert_eq!(merged.failures, whole.failures);
+            assert_eq!(merged.pruned, whole.pruned);
+            assert_eq!(merged.candidates_run, whole.candidates_run);
+            let mut missing = shards.clone();
+            missing.pop();
+            assert!(edrill::design::merge(missing, &s.objectives).is_err());
+            let mut twice = shards.clone();
+            twice[0] = shards[1].clone();
+            assert!(edrill::design::merge(twice, &s.objectives).is_err());
+        }
+    }
+    assert!(edrill_study::design::search(&s, false, (3, 2), &mut Quiet).is_err());
+}
+
 /// Feasibility only grows with the pack: on every drive set, module and charger of the small
 /// catalogue the brute force's feasible counts are an upper set (the bisection's premise).
 #[test]

@@ -145,7 +145,9 @@ pub enum Objective {
 }
 
 /// A candidate rig: an index into each list of the catalogue and the pack's module count.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub struct Choice {
     /// Into [`Catalogue::rotary`].
     pub rotary: usize,
@@ -163,7 +165,7 @@ pub struct Choice {
 
 /// How close a job came to each limit: the peak of need over capacity (1 = at the limit), on
 /// the parts as bought (not derated).
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Use {
     /// Rotary torque over the envelope's at that speed.
@@ -197,7 +199,7 @@ impl Use {
 }
 
 /// One job on one candidate.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JobOutcome {
     /// The job's name.
     pub name: String,
@@ -214,7 +216,7 @@ pub struct JobOutcome {
 }
 
 /// A candidate that does every job.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Feasible {
     /// Its parts.
     pub choice: Choice,
@@ -239,23 +241,27 @@ impl Feasible {
 }
 
 /// A part cut by the envelopes before any job ran on it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Pruned {
     /// `rotary`, `mast` or `pump`.
-    pub kind: &'static str,
+    pub kind: String,
     /// The part's name.
     pub name: String,
     /// What it falls short of.
     pub why: String,
 }
 
-/// The search's answer.
-#[derive(Debug, Clone, PartialEq)]
+/// The search's answer (of one shard, or of all of them merged).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Design {
     /// The best rig (one objective) or the Pareto front, best first by the first objective.
     pub chosen: Vec<Feasible>,
-    /// Every feasible candidate the search ran.
-    pub feasible: usize,
+    /// Every feasible candidate the search ran (with the bisection: the smallest pack of each
+    /// drive set, module and charger).
+    pub candidates: Vec<Feasible>,
+    /// This search's shard: `(i, n)`, the groups `i, i + n, …` (1-based) of drive set, module
+    /// and charger.
+    pub shard: (usize, usize),
     /// Combinations in the catalogue (every count of every module).
     pub combinations: usize,
     /// Candidates whose jobs ran.
@@ -365,17 +371,46 @@ fn peak_use(r: &JobResult, rotary: &Drive, mast: &Drive, pump: &Pump) -> Use {
 /// Above this use a part is short (a hair over 1, for the steps' rounding).
 const SHORT: f64 = 1.0 + 1e-9;
 
-/// The candidates' search (see the module doc). `prune = false` runs the brute force: every
-/// combination, every count. `observer` is told the share of candidates done and may stop it.
+/// How a search runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Search {
+    /// Prune by the envelopes and bisect the pack; `false`: the brute force of every
+    /// combination and every count.
+    pub prune: bool,
+    /// `(i, n)`: run the groups (drive set, module, charger) `i, i + n, …`, 1-based; `(1, 1)`
+    /// all. The shards together are the whole search ([`merge`]).
+    pub shard: (usize, usize),
+}
+
+impl Default for Search {
+    fn default() -> Self {
+        Search {
+            prune: true,
+            shard: (1, 1),
+        }
+    }
+}
+
+/// The candidates' search (see the module doc). `observer` is told the share of candidates
+/// done and may stop it.
 pub fn design(
     season: &[SeasonJob],
     catalogue: &Catalogue,
     limits: &Limits,
     objectives: &[Objective],
-    prune: bool,
+    search: Search,
     observer: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<Design, DesignError> {
     validate(season, catalogue, limits, objectives)?;
+    let (shard, shards) = search.shard;
+    if !(shards >= 1 && (1..=shards).contains(&shard)) {
+        return Err(DesignError::Invalid {
+            what: "shard",
+            value: shard as f64,
+            expected: "1 ≤ i ≤ n",
+        });
+    }
+    let prune = search.prune;
     let keep = 1.0 - limits.drive_margin;
     let mut jobs_run = 0;
     let mut pruned = Vec::new();
@@ -408,7 +443,7 @@ pub fn design(
                     let (u, what) = use_of(r);
                     if u > SHORT {
                         pruned.push(Pruned {
-                            kind,
+                            kind: kind.to_string(),
                             name: name.to_string(),
                             why: format!(
                                 "{job} needs {:.0} % of its {what}{}",
@@ -496,6 +531,12 @@ pub fn design(
             }
         }
     }
+    let groups: Vec<_> = groups
+        .into_iter()
+        .enumerate()
+        .filter(|(g, _)| g % shards == shard - 1)
+        .map(|(_, g)| g)
+        .collect();
     let total = groups.len();
     let mut feasible = Vec::new();
     let mut failures: BTreeMap<String, usize> = BTreeMap::new();
@@ -555,10 +596,10 @@ pub fn design(
         }
     }
     let _ = observer(1.0);
-    let chosen = choose(&feasible, objectives);
     Ok(Design {
-        chosen,
-        feasible: feasible.len(),
+        chosen: choose(&feasible, objectives),
+        candidates: feasible,
+        shard: search.shard,
         combinations,
         candidates_run,
         jobs_run,
@@ -699,6 +740,44 @@ fn evaluate(
         }),
         ran,
     )
+}
+
+/// The shards of one search ([`Search::shard`]) as the whole search: every shard `1..=n` once,
+/// of the same `n`; its counts summed (each shard ran the requirement runs: they count `n`
+/// times), its candidates together, chosen again.
+pub fn merge(shards: Vec<Design>, objectives: &[Objective]) -> Result<Design, String> {
+    let n = shards.first().map(|d| d.shard.1).ok_or("no shard")?;
+    let mut seen: Vec<usize> = shards.iter().map(|d| d.shard.0).collect();
+    seen.sort_unstable();
+    if shards.iter().any(|d| d.shard.1 != n) || seen != (1..=n).collect::<Vec<_>>() {
+        return Err(format!(
+            "the shards {seen:?} are not 1 to {n} once each, of {n} shards"
+        ));
+    }
+    let mut whole = Design {
+        chosen: Vec::new(),
+        candidates: Vec::new(),
+        shard: (1, 1),
+        combinations: shards[0].combinations,
+        candidates_run: 0,
+        jobs_run: 0,
+        pruned: shards[0].pruned.clone(),
+        failures: BTreeMap::new(),
+    };
+    for d in shards {
+        if d.combinations != whole.combinations || d.pruned != whole.pruned {
+            return Err("the shards are of different searches (catalogue or jobs)".into());
+        }
+        whole.candidates_run += d.candidates_run;
+        whole.jobs_run += d.jobs_run;
+        whole.candidates.extend(d.candidates);
+        for (why, k) in d.failures {
+            *whole.failures.entry(why).or_default() += k;
+        }
+    }
+    whole.candidates.sort_by_key(|f| f.choice);
+    whole.chosen = choose(&whole.candidates, objectives);
+    Ok(whole)
 }
 
 /// The best (one objective) or the Pareto front (several), best first by the first objective.

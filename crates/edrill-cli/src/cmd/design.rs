@@ -1,7 +1,9 @@
 //! `edrill design [SPEC]`: the rig's parts chosen from a catalogue for a season of jobs.
 
-use crate::output::{print_json, stdout};
-use anyhow::Result;
+use crate::output::{print_json, stdout, write_file};
+use anyhow::{Context, Result, bail};
+use edrill_scenario::design::DesignSpec;
+use edrill_study::design::DesignReport;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -24,6 +26,18 @@ pub struct Args {
     /// Run every combination of the catalogue (no pruning, every pack size).
     #[arg(long)]
     pub brute_force: bool,
+    /// Run one shard of the search: `i/n`, the groups (drive set, module, charger) i, i+n, …
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Number of shards, with the shard's index from the environment (Kubernetes, SLURM).
+    #[arg(long, value_name = "N")]
+    pub shards: Option<usize>,
+    /// Keep the shard's answer in this folder (design-IIII-of-NNNN.json), for `--merge`.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Merge the shards' answers kept in this folder into the whole search, and report it.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["shard", "shards", "out"])]
+    pub merge: Option<PathBuf>,
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
@@ -32,7 +46,61 @@ pub struct Args {
     pub quiet: bool,
 }
 
+/// A shard's answer as kept for `--merge`.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Kept {
+    /// The design file's name.
+    design: String,
+    /// Whether the shard ran the brute force.
+    brute_force: bool,
+    /// The model's answer.
+    answer: edrill::design::Design,
+}
+
+fn merge(dir: &std::path::Path, spec: &DesignSpec, brute_force: bool) -> Result<DesignReport> {
+    let mut shards = Vec::new();
+    let entries = std::fs::read_dir(dir).with_context(|| format!("--merge {}", dir.display()))?;
+    for entry in entries {
+        let path = entry?.path();
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        if !(name.starts_with("design-") && name.ends_with(".json")) {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let kept: Kept = serde_json::from_str(&text).with_context(|| {
+            format!(
+                "{}: not a shard kept by `edrill design --out`",
+                path.display()
+            )
+        })?;
+        if kept.design != spec.name || kept.brute_force != brute_force {
+            bail!(
+                "{}: a shard of {:?}{}, not of {:?}{}",
+                path.display(),
+                kept.design,
+                if kept.brute_force {
+                    " (brute force)"
+                } else {
+                    ""
+                },
+                spec.name,
+                if brute_force { " (brute force)" } else { "" }
+            );
+        }
+        shards.push(kept.answer);
+    }
+    if shards.is_empty() {
+        bail!("--merge {}: no design-*.json shard in it", dir.display());
+    }
+    Ok(edrill_study::design::merge(spec, shards, brute_force)?)
+}
+
 pub fn run(args: &Args) -> Result<()> {
+    run_with_env(args, &|k| std::env::var(k).ok())
+}
+
+fn run_with_env(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<()> {
     let spec = match &args.spec {
         None => {
             let e = edrill_scenario::study_example("design").expect("embedded");
@@ -43,29 +111,76 @@ pub fn run(args: &Args) -> Result<()> {
             _ => edrill_scenario::design::load(p)?,
         },
     };
-    let report = edrill_study::design::design(
-        &spec,
-        args.brute_force,
-        &mut super::Bar::new(args.quiet, "candidates"),
-    )?;
+    let report = match &args.merge {
+        Some(dir) => merge(dir, &spec, args.brute_force)?,
+        None => {
+            let shard = super::sweep::shard_of(args.shard.as_deref(), args.shards, env)?;
+            if shard.1 > 1 && args.out.is_none() {
+                bail!(
+                    "a shard of {}: give --out DIR to keep its answer for --merge",
+                    shard.1
+                );
+            }
+            let answer = edrill_study::design::search(
+                &spec,
+                args.brute_force,
+                shard,
+                &mut super::Bar::new(args.quiet, "candidates"),
+            )?;
+            if let Some(dir) = &args.out {
+                std::fs::create_dir_all(dir).with_context(|| format!("--out {}", dir.display()))?;
+                let path = dir.join(format!("design-{:04}-of-{:04}.json", shard.0, shard.1));
+                let kept = Kept {
+                    design: spec.name.clone(),
+                    brute_force: args.brute_force,
+                    answer: answer.clone(),
+                };
+                write_file(&path, |w| Ok(serde_json::to_writer(w, &kept)?))?;
+            }
+            edrill_study::design::report(&spec, &answer, args.brute_force)
+        }
+    };
     if args.json {
         return print_json(&report);
     }
     let mut out = stdout();
     writeln!(
         out,
-        "{}: {} combinations; {} candidates run ({} job runs), {} feasible",
-        report.name, report.combinations, report.candidates_run, report.jobs_run, report.feasible
+        "{}{}: {} combinations; {} candidates run ({} job runs), {} feasible",
+        report.name,
+        if report.shard.1 > 1 {
+            format!(" (shard {}/{})", report.shard.0, report.shard.1)
+        } else {
+            String::new()
+        },
+        report.combinations,
+        report.candidates_run,
+        report.jobs_run,
+        report.feasible
     )?;
     for p in &report.pruned {
         writeln!(out, "  cut: {} {}: {}", p.kind, p.name, p.why)?;
     }
     if report.chosen.is_empty() {
-        writeln!(out, "no rig of the catalogue does every job:")?;
+        let whole = report.shard.1 == 1;
+        writeln!(
+            out,
+            "{}",
+            if whole {
+                "no rig of the catalogue does every job:"
+            } else {
+                "no rig of this shard does every job:"
+            }
+        )?;
         for f in &report.failures {
             writeln!(out, "  {} candidates: {}", f.candidates, f.reason)?;
         }
-        return Err(super::Failed.into());
+        // A shard without a feasible rig is an answer to merge, not a failure.
+        return if whole {
+            Err(super::Failed.into())
+        } else {
+            Ok(())
+        };
     }
     let front = report.chosen.len() > 1;
     writeln!(

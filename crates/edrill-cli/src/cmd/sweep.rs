@@ -56,13 +56,23 @@ pub struct Args {
 
 /// Which shard this run is: (i, n), 1-based.
 fn shard(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<(usize, usize)> {
+    shard_of(args.shard.as_deref(), args.shards, env)
+}
+
+/// Which shard a run is, from `--shard i/n`, or from `--shards n` and the index Kubernetes or
+/// SLURM sets: (i, n), 1-based; (1, 1) without either.
+pub fn shard_of(
+    shard: Option<&str>,
+    shards: Option<usize>,
+    env: &dyn Fn(&str) -> Option<String>,
+) -> Result<(usize, usize)> {
     let count = |what: &str, v: &str| -> Result<usize> {
         v.trim()
             .parse::<usize>()
             .map_err(|_| anyhow!("{what} = {v:?}: expected a whole number"))
     };
-    if let Some(s) = &args.shard {
-        if args.shards.is_some() {
+    if let Some(s) = shard {
+        if shards.is_some() {
             bail!("--shard i/n and --shards n: give one");
         }
         let (i, n) = s
@@ -89,7 +99,7 @@ fn shard(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<(usize, us
         }
         (None, None) => None,
     };
-    let n = match args.shards {
+    let n = match shards {
         Some(n) => Some(n),
         None => env("SLURM_ARRAY_TASK_COUNT")
             .filter(|_| index.is_some_and(|(v, _)| v == "SLURM_ARRAY_TASK_ID"))
