@@ -9,6 +9,8 @@ Usage: check_cluster.py EDRILL   (as root: it starts munge and SLURM's daemons)
    2-core node needs changed on the command line (one CPU and 200 MB a task), on the shipped
    sweep cut to 16 cases: 8 array tasks, one shard each. docs/cluster/merge.sql then merges the
    8 Parquet files, which must equal the unsharded run row for row.
+   docs/cluster/design.slurm then runs the embedded design example as 8 shards, which
+   `edrill design --merge` reports as the unsharded search: the same rig, candidates and failures.
 2. Kubernetes: docs/cluster/sweep-job.yaml validated, strictly (no unknown field), against the
    Kubernetes API's schema by kubernetes-validate (its schemas ship with it: nothing is fetched);
    a copy with a misspelt field and one with a wrong type must fail, which shows the check sees
@@ -16,6 +18,7 @@ Usage: check_cluster.py EDRILL   (as root: it starts munge and SLURM's daemons)
 Exits 1 with the reasons on failure.
 """
 
+import json
 import os
 import pathlib
 import pwd
@@ -148,11 +151,42 @@ def slurm(edrill, work, failures):
         print(f"check_cluster: slurm: docs/cluster/sweep.slurm ran as an 8-task array on a "
               f"one-node SLURM in {time.time() - start:.1f} s; merge.sql's {len(merged)} rows "
               f"equal the unsharded run")
+        design(edrill, work, env, path, failures)
     finally:
         for pidfile in reversed(started):
             stop(pidfile)
         if munged:
             stop(munged)
+
+
+def design(edrill, work, env, path, failures):
+    """docs/cluster/design.slurm as written: 8 shards of the embedded design example, merged
+    by `edrill design --merge`, report the unsharded search's rigs, candidates and failures."""
+    spec = work / "design.toml"
+    spec.write_text(subprocess.run([edrill, "example", "design"], check=True,
+                                   capture_output=True, text=True).stdout)
+    start = time.time()
+    job = subprocess.run(
+        ["sbatch", "--wait", f"--chdir={work}", "--mem=200M", f"--export=ALL,PATH={path}",
+         str(ROOT / "docs" / "cluster" / "design.slurm"), str(spec)],
+        env=env, capture_output=True, text=True, timeout=900)
+    if job.returncode != 0:
+        logs = "".join(p.read_text() for p in work.glob("edrill-design-*.log"))
+        failures.append(f"slurm: the design array failed ({job.returncode}): {job.stderr} {logs[-800:]}")
+        return
+    kept = sorted(work.glob("results/design-*-of-0008.json"))
+    if len(kept) != 8:
+        failures.append(f"slurm: {len(kept)} design shards kept, not 8")
+        return
+    run = lambda *a: json.loads(subprocess.run([edrill, "design", str(spec), "--json", "--quiet",
+                                                *a], check=True, capture_output=True,
+                                               text=True).stdout)
+    merged, whole = run("--merge", str(work / "results")), run()
+    for key in ("chosen", "feasible", "pruned", "failures", "candidates_run"):
+        if merged[key] != whole[key]:
+            failures.append(f"slurm: the merged design's {key} differs from the unsharded run's")
+    print(f"check_cluster: slurm: docs/cluster/design.slurm ran as an 8-task array in "
+          f"{time.time() - start:.1f} s; its shards merged report the unsharded search's rig")
 
 
 def kubernetes(failures):
