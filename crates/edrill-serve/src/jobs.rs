@@ -110,6 +110,15 @@ impl Drop for Ending<'_> {
     }
 }
 
+/// One call waiting for a slot, counted out when dropped.
+struct Waiting<'a>(&'a AtomicUsize);
+
+impl Drop for Waiting<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
 /// Runs `work` on a blocking thread when one is free, with a progress that stops it when its
 /// client goes, its id is cancelled or the time limit passes.
 pub async fn run<T: Send + 'static>(
@@ -151,8 +160,11 @@ pub async fn run<T: Send + 'static>(
             ),
         ));
     }
+    // Counted out when a slot is had, or when the call is dropped while it waits (a client
+    // that goes, a page that aborts its last recompute).
+    let waiting = Waiting(&jobs.waiting);
     let permit = jobs.slots.clone().acquire_owned().await;
-    jobs.waiting.fetch_sub(1, Ordering::SeqCst);
+    drop(waiting);
     let permit = permit.map_err(|_| {
         ApiError::new(
             StatusCode::SERVICE_UNAVAILABLE,

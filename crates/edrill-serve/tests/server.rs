@@ -631,3 +631,48 @@ fn the_jobs_figures_are_the_reports_svg() {
     }
     assert_eq!(s.post("/api/figure/torque", &body).status, 404);
 }
+
+/// Calls that wait for a slot and are dropped (their clients gone, as a page aborts its last
+/// recompute) leave no trace: after 10 such with room for 2 waiting, the next call still waits
+/// for its slot and is answered.
+#[test]
+fn calls_dropped_while_waiting_free_their_place() {
+    let s = start(Limits {
+        computations: 1,
+        waiting: 2,
+        ..quick()
+    });
+    let body = long_body();
+    let raw = |job: &str| {
+        format!(
+            "POST /api/run HTTP/1.1\r\nHost: {}\r\nX-Edrill-Token: {}\r\nX-Edrill-Job: {job}\r\n\
+             Content-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+            s.host(),
+            s.token,
+            body.len()
+        )
+    };
+    let mut busy = TcpStream::connect(s.addr).unwrap();
+    busy.write_all(raw("busy").as_bytes()).unwrap();
+    wait_for_progress(&s, "busy");
+    for k in 0..10 {
+        let mut waiter = TcpStream::connect(s.addr).unwrap();
+        waiter.write_all(raw(&format!("w{k}")).as_bytes()).unwrap();
+        std::thread::sleep(Duration::from_millis(30));
+        drop(waiter);
+        std::thread::sleep(Duration::from_millis(30));
+    }
+    // The slot is still taken: a plan waits for it, and is answered once the job is stopped.
+    let plan = std::thread::scope(|scope| {
+        let call =
+            scope.spawn(|| s.post("/api/plan", &serde_json::json!({"scenario": crossing()})));
+        std::thread::sleep(Duration::from_millis(200));
+        assert_eq!(
+            s.request("DELETE", "/api/progress/busy", &[], "").status,
+            200
+        );
+        call.join().unwrap()
+    });
+    assert_eq!(plan.status, 200, "{}", plan.body);
+    drop(busy);
+}
