@@ -24,6 +24,7 @@ const LAYERS: [(&str, &[&str]); 9] = [
             "calibrate",
             "diesel",
             "sizing",
+            "design",
         ],
     ),
 ];
