@@ -32,7 +32,7 @@ pub fn catalogue() -> Vec<Choices> {
         },
         Choices {
             field: "tracks.soil.preset",
-            names: owned(&TerrainSoil::PRESETS),
+            names: owned(&TerrainSoil::PRESET_NAMES),
         },
         Choices {
             field: "tracks.manoeuvre",

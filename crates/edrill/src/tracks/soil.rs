@@ -60,16 +60,6 @@ pub enum SoilError {
 }
 
 impl TerrainSoil {
-    /// The presets' names, as [`TerrainSoil::preset`] takes them.
-    pub const PRESETS: [&'static str; 6] = [
-        "dry-sand",
-        "lete-sand",
-        "clayey-soil",
-        "sandy-loam",
-        "heavy-clay",
-        "lean-clay",
-    ];
-
     /// Names accepted by [`TerrainSoil::preset`].
     pub const PRESET_NAMES: [&'static str; 6] = [
         "dry-sand",
