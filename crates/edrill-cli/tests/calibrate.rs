@@ -613,7 +613,7 @@ fn the_reference_jobs_ream_under_the_bit_rock_law_is_calibrated_back() {
 
 #[test]
 fn a_whole_jobs_log_is_split_into_its_passes_and_each_fitted_with_its_own_tool() {
-    // The whole reference job's power.csv: pilot, ream and pullback in one log. Truth: SE =
+    // The whole reference job's power.csv: pilot, ream, trip-in and pullback in one log. Truth: SE =
     // 10 kWh/m3 over η = 0.35 (SE/η = 28.57 kWh/m3) and μ·β = 0.3 · 0.5 = 0.15. The issue's
     // targets: SE/η within 3 %, μ·β within 10 % (measured 0.001 % and 0.3 %).
     let d = dir("whole-job");
@@ -638,14 +638,15 @@ fn a_whole_jobs_log_is_split_into_its_passes_and_each_fitted_with_its_own_tool()
     let truth = 10.0 / 0.35;
     for log in [&labelled, &unlabelled] {
         let log = log.to_str().unwrap();
-        // Three passes and no --pass: refused, with the passes and what to give.
+        // Four passes and no --pass: refused, with the passes and what to give.
         let out = edrill(&["calibrate", log, "--scenario", "reference"]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{err}");
         assert!(
-            err.contains("holds 3 passes")
+            err.contains("holds 4 passes")
                 && err.contains("pilot: pushed in")
                 && err.contains("reaming[0]: pulled out")
+                && err.contains("trip-in: pushed in")
                 && err.contains("--pass reaming[0]"),
             "{err}"
         );
@@ -663,7 +664,11 @@ fn a_whole_jobs_log_is_split_into_its_passes_and_each_fitted_with_its_own_tool()
             let names: Vec<&str> = (v["log_passes"].as_array().unwrap().iter())
                 .map(|p| p["name"].as_str().unwrap())
                 .collect();
-            assert_eq!(names, ["pilot", "reaming[0]", "pullback"], "{log}");
+            assert_eq!(
+                names,
+                ["pilot", "reaming[0]", "trip-in", "pullback"],
+                "{log}"
+            );
             let p = v["parameters"].as_array().unwrap();
             assert_eq!(p[0]["name"], "mu_beta");
             let mu_beta = p[0]["value"].as_f64().unwrap();
@@ -692,7 +697,7 @@ fn a_whole_jobs_log_is_split_into_its_passes_and_each_fitted_with_its_own_tool()
         assert_eq!(out.status.code(), Some(2));
         assert!(
             String::from_utf8_lossy(&out.stderr)
-                .contains("expected one of pilot, reaming[0], pullback")
+                .contains("expected one of pilot, reaming[0], trip-in, pullback")
         );
     }
     // The pilot's window fitted with the reference's reamer ([tool]): the push against a reamer

@@ -116,6 +116,7 @@ fn run_json_has_the_documented_keys_and_phases_add_up() {
             "pilot-bore",
             "tool-change",
             "reaming",
+            "trip-in",
             "tool-change",
             "pullback",
             "uninstall"

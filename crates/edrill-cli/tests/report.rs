@@ -208,6 +208,7 @@ fn check_phase_table(all: &[Handle], run: &serde_json::Value) {
             PilotBore,
             ToolChange,
             Reaming,
+            TripIn,
             Pullback,
             Uninstall,
         ]
@@ -215,10 +216,15 @@ fn check_phase_table(all: &[Handle], run: &serde_json::Value) {
         .find(|k| serde_json::to_value(k).unwrap() == phase["name"])
         .unwrap();
         let paper = TableIiiRow::of(kind);
-        assert_eq!(
-            row[1 + keys.len()],
-            format!("{} / {}", paper.mean_power / 1e3, paper.peak_power / 1e3)
-        );
+        let figures = format!("{} / {}", paper.mean_power / 1e3, paper.peak_power / 1e3);
+        if kind == TripIn {
+            assert_eq!(
+                row[1 + keys.len()],
+                format!("within the pullback's {figures}")
+            );
+        } else {
+            assert_eq!(row[1 + keys.len()], figures);
+        }
         for (cell, key) in row[1..=keys.len()].iter().zip(keys) {
             // A phase shorter than an hour has no busiest hour.
             if phase[key].is_null() {

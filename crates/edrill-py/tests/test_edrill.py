@@ -633,7 +633,7 @@ def test_a_calibration_equals_the_clis(tmp_path):
             "--fit", "se", "--thrust", "0 N", "--json")
     r = edrill.calibrate(str(scenario), str(log), fit="se", thrust="0 N", pass_="reaming[0]")
     same(r, c, "calibrate --pass")
-    assert [p["name"] for p in r["log_passes"]] == ["pilot", "reaming[0]", "pullback"]
+    assert [p["name"] for p in r["log_passes"]] == ["pilot", "reaming[0]", "trip-in", "pullback"]
     with pytest.raises(ValueError, match=r"--pass reaming\[0\]"):
         edrill.calibrate(str(scenario), str(log))
     # The log as a pandas DataFrame fits as its file does.

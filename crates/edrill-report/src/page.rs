@@ -73,6 +73,18 @@ pub fn sig3(x: f64) -> String {
     }
 }
 
+/// A phase's Table III row as the report prints it: the paper's mean / peak, kW; a phase the
+/// paper books within another's row (the trip-in, within the pullback's) says so.
+pub fn table_iii_cell(kind: edrill::mission::state::PhaseKind) -> String {
+    let paper = TableIiiRow::of(kind);
+    let figures = format!("{} / {}", paper.mean_power / 1e3, paper.peak_power / 1e3);
+    if paper.kind == kind {
+        figures
+    } else {
+        format!("within the {}'s {figures}", paper.kind)
+    }
+}
+
 /// `x` with its unit: "45.2 kWh".
 fn q(x: f64, unit: &str) -> String {
     format!("{} {unit}", sig3(x))
@@ -384,7 +396,6 @@ fn job_section(r: &JobResult, report: &JobReport, figures: &mut Figures) -> Resu
         ..Default::default()
     };
     for (p, summary) in report.phases.iter().zip(&r.phases) {
-        let paper = TableIiiRow::of(summary.kind);
         phases.rows.push(row([
             p.name.clone(),
             sig3(p.duration_h),
@@ -392,7 +403,7 @@ fn job_section(r: &JobResult, report: &JobReport, figures: &mut Figures) -> Resu
             sig3(p.mean_power_kw),
             p.busiest_hour_kwh.map_or("—".into(), sig3),
             sig3(p.peak_power_kw),
-            format!("{} / {}", paper.mean_power / 1e3, paper.peak_power / 1e3),
+            table_iii_cell(summary.kind),
         ]));
     }
     phases.foot.push(row([
@@ -545,6 +556,9 @@ fn battery_section(
                 q(kw, "kW"),
                 q(c.night_h, "h")
             ),
+            None if c.night_h <= 0.0 => "Charging plan: the job lasts a day or more, leaving no \
+                                         night to charge in: no charger lets the days repeat."
+                .into(),
             None => "Charging plan: no charger up to the peak load lets the days repeat.".into(),
         });
     }

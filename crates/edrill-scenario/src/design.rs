@@ -22,8 +22,9 @@
 //!
 //! The catalogue (`edrill example parts` prints the shipped one) lists `[[rotary]]` and
 //! `[[mast]]` drives (at the output: `rated_effort` to `base_speed`, constant power to
-//! `max_speed`; `gear_ratio`, `gear_efficiency`, `motor_efficiency`), `[[pump]]`s (`max_flow`,
-//! `max_pressure`, `max_power`, `efficiency`, `motor_efficiency`), `[[battery]]` modules
+//! `max_speed`; `gear_ratio`, `gear_efficiency`, `motor_efficiency`, `no_load_loss`),
+//! `[[pump]]`s (`max_flow`, `max_pressure`, `max_power`, `efficiency`, `motor_efficiency`,
+//! `no_load_loss`; a no-load loss not given is 2.5 % of the rating), `[[battery]]` modules
 //! (`energy`, `max_modules`) and `[[charger]]`s (`power`), each with its `name`, `mass`,
 //! `price` and `source`.
 
@@ -116,6 +117,7 @@ struct RawDrive {
     gear_ratio: Spanned<f64>,
     gear_efficiency: Option<Spanned<f64>>,
     motor_efficiency: Option<Spanned<f64>>,
+    no_load_loss: Option<Q>,
     mass: Q,
     price: Spanned<f64>,
     source: String,
@@ -130,6 +132,7 @@ struct RawPump {
     max_power: Q,
     efficiency: Option<Spanned<f64>>,
     motor_efficiency: Option<Spanned<f64>>,
+    no_load_loss: Option<Q>,
     mass: Q,
     price: Spanned<f64>,
     source: String,
@@ -161,6 +164,17 @@ pub fn add_catalogue(name: &str, text: &str, into: &mut Catalogue) -> R<()> {
     let src = Source::new(name, text);
     let raw: RawCatalogue = toml::from_str(text).map_err(|e| src.from_toml(&e))?;
     let money = |p: &Spanned<f64>, field: &str| src.number(p, field, Sign::NonNegative, None);
+    // The part's no-load loss, or the typical share of its rating.
+    let with_no_load_loss = |d: Drive, q: &Option<Q>, field: &str| -> R<Drive> {
+        match q {
+            None => Ok(d.with_typical_no_load_loss()),
+            Some(q) => {
+                let loss = src.quantity(q, field, D::POWER, "0.7 kW", Sign::NonNegative)?;
+                d.with_no_load_loss(loss)
+                    .map_err(|e| src.error(q.span(), field, e.to_string()))
+            }
+        }
+    };
     let drive = |d: &Spanned<RawDrive>, kind: &str, i: usize, force: bool| -> R<Part<Drive>> {
         let f = |k: &str| format!("{kind}[{i}].{k}");
         let r = d.get_ref();
@@ -213,6 +227,7 @@ pub fn add_catalogue(name: &str, text: &str, into: &mut Catalogue) -> R<()> {
             motor,
         )
         .map_err(|e| src.error(d.span(), &format!("{kind}[{i}]"), e.to_string()))?;
+        let item = with_no_load_loss(item, &r.no_load_loss, &f("no_load_loss"))?;
         Ok(Part {
             name: r.name.clone(),
             item,
@@ -272,6 +287,7 @@ pub fn add_catalogue(name: &str, text: &str, into: &mut Catalogue) -> R<()> {
             src.fraction(&r.motor_efficiency, &f("motor_efficiency"), 0.93)?,
         )
         .map_err(|e| src.error(p.span(), &format!("pump[{i}]"), e.to_string()))?;
+        let drive = with_no_load_loss(drive, &r.no_load_loss, &f("no_load_loss"))?;
         into.pumps.push(Part {
             name: r.name.clone(),
             item: PumpSet { pump, drive },

@@ -9,7 +9,10 @@
 //! tool_change = "30 min"
 //! uninstall = { distance = "150 m", speed = "3 km/h", traction_power = "8 kW", anchoring_time = "10 min" }
 //! ```
-//! Passes run in that order, a tool change before each ream and before the pullback.
+//! Passes run in that order, a tool change before each ream and before the pullback; after a
+//! ream, the trip-in (`trip_in = { advance, rotary_speed, flow }`, optional) runs the rods back
+//! out to the exit before the pullback's tool change. A site move turns `turning` (default 90°)
+//! at `turn_radius` (8 m) on site, after tracking in or before tracking away.
 //!
 //! The product pipe the pullback pulls by ASTM F1962 is described once: `[crossing.pipe]`
 //! when the scenario has one (with the frictions, hydrokinetic pressure and surface length of
@@ -67,7 +70,9 @@ pub struct JobSpec {
     pub warnings: Vec<String>,
 }
 
-/// A site move; with `[tracks]` the undercarriage model gives its speed and power.
+/// A site move; with `[tracks]` the undercarriage model gives its speed and power (a
+/// `traction_power` beside it is refused), and its turns on site (`turning`, 90° at 8 m by
+/// default) run at the asked speed.
 fn site_move(
     src: &Source,
     m: &Spanned<RawSiteMove>,
@@ -76,6 +81,14 @@ fn site_move(
 ) -> R<SiteMove> {
     let r = m.get_ref();
     let f = |k: &str| format!("job.{name}.{k}");
+    if let (Some(_), Some(q)) = (tracks, &r.traction_power) {
+        return Err(src.error(
+            q.span(),
+            &f("traction_power"),
+            "not used: with [tracks] the undercarriage model gives the tracking power; remove \
+             it, or [tracks] to track at this power",
+        ));
+    }
     let speed = src.quantity_or(
         &r.speed,
         &f("speed"),
@@ -124,6 +137,63 @@ fn site_move(
             Sign::NonNegative,
             3e3,
         )?,
+        turning: src.quantity_or(
+            &r.turning,
+            &f("turning"),
+            D::ANGLE,
+            "90 deg",
+            Sign::NonNegative,
+            std::f64::consts::FRAC_PI_2,
+        )?,
+        turn_radius: src.quantity_or(
+            &r.turn_radius,
+            &f("turn_radius"),
+            D::LENGTH,
+            "8 m",
+            Sign::Positive,
+            8.0,
+        )?,
+    })
+}
+
+/// The trip-in before a pullback that follows a ream: the rods run back out through the
+/// `hole` (m), cutting nothing; by default at 10 m/min and 20 rpm with the pump off.
+fn trip_in(src: &Source, raw: Option<&Spanned<RawTripIn>>, hole: f64) -> R<Pass> {
+    let r = raw.map(|r| r.get_ref());
+    let f = |k: &str| format!("job.trip_in.{k}");
+    Ok(Pass {
+        kind: PhaseKind::TripIn,
+        tool: ToolFace::Pilot { diameter: hole },
+        specific_energy: 0.0,
+        tool_efficiency: 1.0,
+        advance: src.quantity_or(
+            &r.and_then(|r| r.advance.clone()),
+            &f("advance"),
+            D::SPEED,
+            "10 m/min",
+            Sign::Positive,
+            10.0 / 60.0,
+        )?,
+        rotary_speed: src.quantity_or(
+            &r.and_then(|r| r.rotary_speed.clone()),
+            &f("rotary_speed"),
+            D::ANGULAR_SPEED,
+            "20 rpm",
+            Sign::NonNegative,
+            edrill::units::rpm(20.0),
+        )?,
+        thrust: 0.0,
+        law: edrill::cutting::CuttingLaw::Paper,
+        flow_factor: 0.0,
+        flow: Some(src.quantity_or(
+            &r.and_then(|r| r.flow.clone()),
+            &f("flow"),
+            D::FLOW_RATE,
+            "50 L/min",
+            Sign::NonNegative,
+            0.0,
+        )?),
+        pipe: None,
     })
 }
 
@@ -467,10 +537,35 @@ pub(crate) fn resolve(src: &Source, raw: &Spanned<RawJob>, ctx: &JobContext) -> 
         phases.push(Phase::Drilling(pass));
         hole = Some(h);
     }
-    if let Some(p) = &j.pullback {
-        let (pass, _) = pass(src, p, "job.pullback", PhaseKind::Pullback, hole, ctx, w)?;
-        phases.push(Phase::ToolChange(tool_change));
-        phases.push(Phase::Drilling(pass));
+    let reamed = j.reaming.as_ref().is_some_and(|r| !r.is_empty());
+    match (&j.pullback, &j.trip_in, hole) {
+        (Some(p), trip, Some(h)) if reamed => {
+            let (pass, _) = pass(src, p, "job.pullback", PhaseKind::Pullback, hole, ctx, w)?;
+            phases.push(Phase::Drilling(trip_in(src, trip.as_ref(), h)?));
+            phases.push(Phase::ToolChange(tool_change));
+            phases.push(Phase::Drilling(pass));
+        }
+        (Some(p), trip, _) => {
+            if let Some(t) = trip {
+                return Err(src.error(
+                    t.span(),
+                    "job.trip_in",
+                    "the rods run out to the exit again only after a ream has brought them \
+                     home; with no ream the pilot leaves them at the exit: remove it",
+                ));
+            }
+            let (pass, _) = pass(src, p, "job.pullback", PhaseKind::Pullback, hole, ctx, w)?;
+            phases.push(Phase::ToolChange(tool_change));
+            phases.push(Phase::Drilling(pass));
+        }
+        (None, Some(t), _) => {
+            return Err(src.error(
+                t.span(),
+                "job.trip_in",
+                "a trip-in runs the rods out for the pullback: give job.pullback, or remove it",
+            ));
+        }
+        (None, None, _) => {}
     }
     if let Some(m) = &j.uninstall {
         phases.push(Phase::Uninstall(site_move(

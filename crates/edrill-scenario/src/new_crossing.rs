@@ -722,9 +722,9 @@ mod tests {
             ] {
                 assert!(text.contains(written), "{written}\n{text}");
             }
-            // Installation, pilot, two reams and the pullback with a tool change before each
-            // of the last three, and the uninstall.
-            assert_eq!(s.job.as_ref().unwrap().phases.len(), 9, "{soil}");
+            // Installation, pilot, two reams, the trip-in and the pullback with a tool change
+            // before each ream and the pullback, and the uninstall.
+            assert_eq!(s.job.as_ref().unwrap().phases.len(), 10, "{soil}");
             assert!(s.warnings.is_empty(), "{soil}: {:?}", s.warnings);
         }
     }

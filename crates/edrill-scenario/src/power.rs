@@ -742,8 +742,18 @@ fn drive(
         .map_or(Ok(preset.motor_efficiency), |n| {
             unit_number(src, n, &f("motor_efficiency"))
         })?;
-    Drive::from_output(output, gearbox, motor_efficiency)
-        .map_err(|e| src.error(raw.span(), field, e.to_string()))
+    let drive = Drive::from_output(output, gearbox, motor_efficiency)
+        .map_err(|e| src.error(raw.span(), field, e.to_string()))?;
+    match &d.no_load_loss {
+        None => Ok(drive.with_typical_no_load_loss()),
+        Some(q) => {
+            let loss =
+                src.quantity(q, &f("no_load_loss"), D::POWER, "0.7 kW", Sign::NonNegative)?;
+            drive
+                .with_no_load_loss(loss)
+                .map_err(|e| src.error(q.span(), &f("no_load_loss"), e.to_string()))
+        }
+    }
 }
 
 fn envelope_spec(

@@ -253,6 +253,8 @@ pub(crate) struct RawDrive {
     pub gear_ratio: Option<Spanned<f64>>,
     pub gear_efficiency: Option<Spanned<f64>>,
     pub motor_efficiency: Option<Spanned<f64>>,
+    /// Loss while the drive delivers power (default: 2.5 % of its rated power).
+    pub no_load_loss: Option<Q>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -289,6 +291,8 @@ pub(crate) struct RawJob {
     pub pilot: Option<Spanned<RawPass>>,
     pub reaming: Option<Vec<Spanned<RawPass>>>,
     pub pullback: Option<Spanned<RawPass>>,
+    /// The rods run back out to the exit before a pullback that follows a ream.
+    pub trip_in: Option<Spanned<RawTripIn>>,
     pub tool_change: Option<Q>,
     pub uninstall: Option<Spanned<RawSiteMove>>,
     pub handling: Option<Spanned<RawHandling>>,
@@ -302,6 +306,15 @@ pub(crate) struct RawJob {
     pub stepping: Option<Spanned<String>>,
 }
 
+/// `job.trip_in` as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawTripIn {
+    pub advance: Option<Q>,
+    pub rotary_speed: Option<Q>,
+    pub flow: Option<Q>,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawSiteMove {
@@ -310,6 +323,9 @@ pub(crate) struct RawSiteMove {
     pub traction_power: Option<Q>,
     pub anchoring_time: Option<Q>,
     pub anchoring_power: Option<Q>,
+    /// Heading turned through on site to line up with the bore (or to leave).
+    pub turning: Option<Q>,
+    pub turn_radius: Option<Q>,
 }
 
 #[derive(Debug, Deserialize)]

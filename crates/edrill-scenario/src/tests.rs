@@ -418,13 +418,14 @@ fn job_section_builds_the_phases_in_order() {
             PilotBore,
             ToolChange,
             Reaming,
+            TripIn,
             ToolChange,
             Pullback,
             Uninstall
         ]
     );
     // The pullback pulls the F1962 pipe: zero at the start, rising as the pipe goes in.
-    let Phase::Drilling(pullback) = &job.phases[5] else {
+    let Phase::Drilling(pullback) = &job.phases[6] else {
         panic!()
     };
     assert_eq!(pullback.specific_energy, 0.0);
@@ -452,6 +453,31 @@ fn job_refusals_are_located() {
     assert!(e.message.contains("only the pullback"), "{e}");
     let e = refuse(&with("control_step = \"1 s\"", "control_step = \"0 s\""));
     assert_eq!(e.field, "job.control_step");
+    // The trip-in: its settings checked, and refused without a pullback to run the rods out for.
+    let trip = "tool_change = \"30 min\"\ntrip_in = { advance = \"0 m/min\" }";
+    let e = refuse(&with("tool_change = \"30 min\"", trip));
+    assert_eq!(e.field, "job.trip_in.advance");
+    let e = refuse(
+        &with(
+            "tool_change = \"30 min\"",
+            "tool_change = \"30 min\"\ntrip_in = {}",
+        )
+        .replacen("pullback = {", "# pullback = {", 1),
+    );
+    assert_eq!(e.field, "job.trip_in");
+    assert!(e.message.contains("give job.pullback"), "{e}");
+    // With [tracks] the undercarriage gives the tracking power: a power beside it is refused.
+    let e = refuse(&with(
+        "anchoring_time = \"15 min\"",
+        "anchoring_time = \"15 min\", traction_power = \"8 kW\"",
+    ));
+    assert_eq!(e.field, "job.installation.traction_power");
+    assert!(e.message.contains("undercarriage"), "{e}");
+    let e = refuse(&with(
+        "anchoring_time = \"15 min\"",
+        "anchoring_time = \"15 min\", turning = \"-90 deg\"",
+    ));
+    assert_eq!(e.field, "job.installation.turning");
 }
 
 #[test]

@@ -136,6 +136,7 @@ fn job_passes(s: &edrill_scenario::Scenario) -> Vec<(String, Pass)> {
                     reams += 1;
                     format!("reaming[{}]", reams - 1)
                 }
+                PhaseKind::TripIn => "trip-in".to_string(),
                 PhaseKind::Pullback => "pullback".to_string(),
                 _ => return None,
             };
@@ -145,7 +146,7 @@ fn job_passes(s: &edrill_scenario::Scenario) -> Vec<(String, Pass)> {
 }
 
 fn travel_of(kind: PhaseKind) -> Travel {
-    if kind == PhaseKind::PilotBore {
+    if kind.adds_rods() {
         Travel::In
     } else {
         Travel::Out
@@ -206,6 +207,7 @@ fn match_passes(
                     reams += 1;
                     format!("reaming[{}]", reams - 1)
                 }
+                PassKind::TripIn => "trip-in".to_string(),
                 PassKind::Pullback => "pullback".to_string(),
             };
             if !job_names.contains(&name.as_str()) {
@@ -696,7 +698,13 @@ impl Study {
         };
         let mut c = calibrate(&log, &input, &fit_options).context_with(|| shown.to_string())?;
         c.warnings.splice(0..0, notes);
-        let drives = calibrate_drives(&log, &c.segmentation, &s.rig.pressure)
+        let r = &s.rig.rig;
+        let held = [
+            r.rotary.no_load_loss,
+            r.mast.no_load_loss,
+            r.pump_drive.no_load_loss,
+        ];
+        let drives = calibrate_drives(&log, &c.segmentation, &s.rig.pressure, held)
             .context_with(|| format!("{shown}: the pump law and the drives"))?;
         let mut report = report(shown, &s.name, log.len(), &c, &drives);
         report.pass = pass.map(|(name, _)| name);
@@ -711,6 +719,7 @@ impl Study {
                     &log,
                     &c.segmentation,
                     &s.rig.pressure,
+                    held,
                     &drives,
                     n,
                     options.seed,

@@ -110,11 +110,12 @@ pub fn results() -> Vec<(&'static str, &'static str, Getter)> {
 }
 
 /// The energy-per-phase columns' names, in [`PHASE_KINDS`]' order.
-pub const PHASE_COLUMNS: [&str; 6] = [
+pub const PHASE_COLUMNS: [&str; 7] = [
     "installation_kwh",
     "pilot_bore_kwh",
     "tool_change_kwh",
     "reaming_kwh",
+    "trip_in_kwh",
     "pullback_kwh",
     "uninstall_kwh",
 ];
@@ -387,7 +388,7 @@ mod tests {
                 reason,
                 reason_message: reason.map(String::from),
                 limit_use: LimitUse::default(),
-                energy_by_phase: [0.0; 6],
+                energy_by_phase: [0.0; 7],
             },
         }
     }

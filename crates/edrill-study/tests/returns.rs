@@ -120,7 +120,11 @@ fn the_jobs_pump_pressure_in_a_ream_uses_the_frac_out_checks_returns() {
         .phases
         .iter()
         .enumerate()
-        .filter(|(_, p)| matches!(p, edrill::mission::Phase::Drilling(_)))
+        .filter(|(_, p)| {
+            // A trip-in is not checked (it cuts nothing and circulates gently if at all).
+            matches!(p, edrill::mission::Phase::Drilling(pass)
+                if pass.kind != edrill::mission::state::PhaseKind::TripIn)
+        })
         .map(|(i, _)| i)
         .collect();
     assert_eq!(drilling.len(), check.returns.len());

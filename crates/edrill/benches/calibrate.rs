@@ -77,6 +77,7 @@ fn bench(c: &mut Criterion) {
                 pressure,
                 flow: &flow,
                 efficiencies: [0.88, 0.86, 0.77],
+                no_load_losses: [700.0, 600.0, 750.0],
             },
         );
         let log = synthetic::noisy(
@@ -110,7 +111,10 @@ fn bench(c: &mut Criterion) {
         });
         let seg = segment(&log, &Segmenter::default());
         group.bench_function("pump_law_and_drives", |b| {
-            b.iter(|| calibrate_drives(black_box(&log), &seg, &pressure).expect("fits"))
+            b.iter(|| {
+                calibrate_drives(black_box(&log), &seg, &pressure, [700.0, 600.0, 750.0])
+                    .expect("fits")
+            })
         });
         group.finish();
     }

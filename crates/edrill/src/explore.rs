@@ -403,15 +403,16 @@ pub struct JobFigures {
     /// How close each limit came.
     pub limit_use: LimitUse,
     /// Energy per kind of phase, J, in the order of [`PHASE_KINDS`] (the reaming passes added).
-    pub energy_by_phase: [f64; 6],
+    pub energy_by_phase: [f64; 7],
 }
 
 /// The kinds of phase of [`JobFigures::energy_by_phase`], in its order.
-pub const PHASE_KINDS: [PhaseKind; 6] = [
+pub const PHASE_KINDS: [PhaseKind; 7] = [
     PhaseKind::Installation,
     PhaseKind::PilotBore,
     PhaseKind::ToolChange,
     PhaseKind::Reaming,
+    PhaseKind::TripIn,
     PhaseKind::Pullback,
     PhaseKind::Uninstall,
 ];
@@ -458,7 +459,7 @@ impl JobFigures {
                 (Some(reason_kind(why)), Some(why.to_string()))
             }
         };
-        let mut energy_by_phase = [0.0; 6];
+        let mut energy_by_phase = [0.0; 7];
         for p in &result.phases {
             if let Some(k) = PHASE_KINDS.iter().position(|&k| k == p.kind) {
                 energy_by_phase[k] += p.energy;

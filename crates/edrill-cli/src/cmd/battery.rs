@@ -71,6 +71,11 @@ fn print_charging(out: &mut dyn Write, c: &ChargingReport) -> std::io::Result<()
                 )?;
             }
         }
+        None if c.night_h <= 0.0 => writeln!(
+            out,
+            "  charging plan: the job lasts a day or more, leaving no night to charge in: no \
+             charger lets the days repeat"
+        )?,
         None => writeln!(
             out,
             "  charging plan: no charger up to the peak load lets the days repeat"

@@ -13,12 +13,17 @@
 //!   once (with a warning). Without two flows the columns are parallel: μ_p and τ_y are reported
 //!   confounded and τ_y alone is fitted, with the scenario's μ_p held.
 //!
-//! **Drive efficiencies** where the electrical input is logged: `P_el = P_out/η` over the
-//! samples where the drive delivers more than [`MIN_POWER_SHARE`] of its largest output, with
-//! `P_out` from the log: `T·ω` (rotary), `F·v` (mast; tension and speed toward the rig
-//! positive, so pushing in and pulling out both deliver), `Q·Δp` (pump). The slope `1/η` is
+//! **Drive efficiencies** where the electrical input is logged: `P_el − P₀ = P_out/η`
+//! ([`crate::rig::Drive::input_power`], the no-load loss `P₀` held at the scenario's drive's)
+//! over the samples where the drive delivers more than [`MIN_POWER_SHARE`] of its largest
+//! output, with `P_out` from the log: `T·ω` (rotary), `F·v` (mast; tension and speed toward the
+//! rig positive, so pushing in and pulling out both deliver), `Q·Δp` (pump). The slope `1/η` is
 //! fitted through the origin and its interval inverted, so `η`'s interval is exact in the same
-//! sense as the slope's (not symmetric). The pump's own efficiency and its drive's multiply: only
+//! sense as the slope's (not symmetric). `P₀` is held, not fitted: with the noise of a logged
+//! torque or force in the output (errors in variables), an intercept fitted beside the slope is
+//! biased by `σ_x²/var(x)`, which over a pass's narrow range of loads is far larger than the
+//! through-origin slope's `(σ_x/x)²` (measured: the 95 % intervals of η and `P₀` held the truth
+//! in 0 of 100 synthetic rotary logs). The pump's own efficiency and its drive's multiply: only
 //! their product is fitted, and they are reported confounded.
 //!
 //! Intervals: `θ ± t₀.₉₇₅,ₙ₋ₚ·√(s²(XᵀX)⁻¹)ᵢᵢ`, the noise of each channel taken constant and
@@ -74,7 +79,7 @@ pub struct PowerResidual {
     pub output: f64,
     /// Logged electrical power, W.
     pub electrical: f64,
-    /// Fitted electrical power `output/η`, W.
+    /// Fitted electrical power `P₀ + output/η`, W.
     pub fitted_electrical: f64,
 }
 
@@ -362,12 +367,13 @@ fn fit_pump(
     Ok(())
 }
 
-/// A drive's efficiency from its output and electrical input, into `out` (left out, with a
-/// warning, with fewer than three delivering samples).
+/// A drive's efficiency from its output and electrical input, its no-load loss `p0` (W) held,
+/// into `out` (left out, with a warning, with fewer than three delivering samples).
 fn fit_efficiency(
     kind: DriveKind,
     output: &[f64],
     electrical: &[f64],
+    p0: f64,
     out: &mut DriveCalibration,
 ) -> Result<(), Error> {
     let peak = output
@@ -391,7 +397,7 @@ fn fit_efficiency(
         return Ok(());
     }
     let x = DMatrix::from_fn(rows.len(), 1, |i, _| rows[i].0);
-    let y: Vec<f64> = rows.iter().map(|r| r.1).collect();
+    let y: Vec<f64> = rows.iter().map(|r| r.1 - p0).collect();
     let LinearFit {
         theta, spread: s, ..
     } = least_squares(x, &y)?;
@@ -422,7 +428,7 @@ fn fit_efficiency(
             sample: i,
             output: o,
             electrical: e,
-            fitted_electrical: o * k,
+            fitted_electrical: p0 + o * k,
         }));
     if kind == DriveKind::Pump {
         out.confounded
@@ -432,16 +438,28 @@ fn fit_efficiency(
 }
 
 /// Fit the pump law (in the form of `pressure`, the scenario's) and the efficiency of every drive
-/// whose electrical power `log` records, over `segmentation` of that log (see the module doc).
-/// Channels not logged leave their parameters out, with a warning.
+/// whose electrical power `log` records, over `segmentation` of that log, with the no-load losses
+/// of the rotary, the mast and the pump's drive held at `no_load_losses` (W, the scenario's; see
+/// the module doc). Channels not logged leave their parameters out, with a warning.
 pub fn calibrate_drives(
     log: &DriveLog,
     segmentation: &Segmentation,
     pressure: &PressureModel,
+    no_load_losses: [f64; 3],
 ) -> Result<DriveCalibration, Error> {
     pressure
         .validate()
         .map_err(|e| Error::BadCalibration(format!("the scenario's pump law: {e}")))?;
+    if let Some(bad) = no_load_losses
+        .iter()
+        .find(|p| !(**p >= 0.0 && p.is_finite()))
+    {
+        return Err(Error::invalid(
+            "a drive's no-load loss (W)",
+            "be finite and ≥ 0",
+            *bad,
+        ));
+    }
     let mut out = DriveCalibration::default();
     let rows = pump_rows(log, segmentation);
     if rows.len() >= 3 {
@@ -481,9 +499,9 @@ pub fn calibrate_drives(
             &log.pump_power,
         ),
     ];
-    for (kind, output, electrical) in channels {
+    for ((kind, output, electrical), p0) in channels.into_iter().zip(no_load_losses) {
         if let (Some(o), Some(e)) = (output, electrical) {
-            fit_efficiency(kind, &o, e, &mut out)?;
+            fit_efficiency(kind, &o, e, p0, &mut out)?;
         }
     }
     Ok(out)
@@ -498,6 +516,7 @@ pub fn bootstrap_drives(
     log: &DriveLog,
     segmentation: &Segmentation,
     pressure: &PressureModel,
+    no_load_losses: [f64; 3],
     fitted: &DriveCalibration,
     resamples: usize,
     seed: u64,
@@ -537,7 +556,7 @@ pub fn bootstrap_drives(
                 e[r.sample] = r.fitted_electrical + draw(&power_pools[d], rng);
             }
         }
-        calibrate_drives(&l, segmentation, pressure)
+        calibrate_drives(&l, segmentation, pressure, no_load_losses)
             .ok()
             .map(|c| c.parameters)
     })

@@ -1,5 +1,5 @@
-//! A whole job's drive log split into its passes (pilot, reams, pullback), so that each is fitted
-//! with its own tool.
+//! A whole job's drive log split into its passes (pilot, reams, trip-in, pullback), so that each
+//! is fitted with its own tool.
 //!
 //! Where the log labels its samples by phase (`edrill run --out`'s `phase` column, a rig's own
 //! state), a pass is a run of samples with one drilling label ([`PassKind::of_label`]); the
@@ -37,13 +37,16 @@ pub enum PassKind {
     Pilot,
     /// A ream.
     Ream,
+    /// The rods run back out to the exit before the pullback, cutting nothing.
+    TripIn,
     /// The pullback of the product pipe.
     Pullback,
 }
 
 impl PassKind {
     /// The pass a phase label names, case and `-`/`_`/space aside: `pilot`, `pilot-bore`,
-    /// `pilot_bore`, `ream`, `reaming`, `back-ream`, `pullback`, `pull-back`; `None` for any
+    /// `pilot_bore`, `ream`, `reaming`, `back-ream`, `trip-in`, `run-in`, `pullback`,
+    /// `pull-back`; `None` for any
     /// other label (installation, tool change, idle, …).
     pub fn of_label(label: &str) -> Option<Self> {
         let key: String = (label.chars())
@@ -53,6 +56,7 @@ impl PassKind {
         match key.as_str() {
             "pilot" | "pilotbore" | "pilothole" => Some(Self::Pilot),
             "ream" | "reaming" | "backream" | "backreaming" => Some(Self::Ream),
+            "tripin" | "runin" | "trippingin" => Some(Self::TripIn),
             "pullback" | "pipepull" | "pipepullback" => Some(Self::Pullback),
             _ => None,
         }
@@ -61,7 +65,7 @@ impl PassKind {
     /// Which way it drives the tool.
     pub fn travel(self) -> Travel {
         match self {
-            Self::Pilot => Travel::In,
+            Self::Pilot | Self::TripIn => Travel::In,
             Self::Ream | Self::Pullback => Travel::Out,
         }
     }
@@ -328,6 +332,8 @@ mod tests {
             ("reaming", Some(PassKind::Ream)),
             ("Back-Ream", Some(PassKind::Ream)),
             ("pull_back", Some(PassKind::Pullback)),
+            ("trip-in", Some(PassKind::TripIn)),
+            ("Run In", Some(PassKind::TripIn)),
             ("tool-change", None),
             ("installation", None),
             ("", None),

@@ -191,10 +191,13 @@ pub struct DriveTruth<'a> {
     pub flow: &'a dyn Fn(usize) -> f64,
     /// Efficiency of the rotary, of the mast, and of the pump with its drive.
     pub efficiencies: [f64; 3],
+    /// No-load loss of each, W, drawn while it delivers.
+    pub no_load_losses: [f64; 3],
 }
 
 /// `log` (noise-free) with the flow, the pump pressure (0 with the pump off) and each drive's
-/// electrical power `max(P_out, 0)/η` (no regeneration, as the job) under `truth`.
+/// electrical power `P_out/η + P₀` while it delivers, else 0 (no regeneration, as the job),
+/// under `truth`.
 pub fn with_drives(log: &DriveLog, truth: &DriveTruth) -> DriveLog {
     let v = log.axial_speed();
     let n = log.len();
@@ -212,19 +215,24 @@ pub fn with_drives(log: &DriveLog, truth: &DriveTruth) -> DriveLog {
         })
         .collect();
     let [rotary, mast, pump] = truth.efficiencies;
-    let draw = |p: f64, eta: f64| p.max(0.0) / eta;
+    let [rotary_p0, mast_p0, pump_p0] = truth.no_load_losses;
+    let draw = |p: f64, eta: f64, p0: f64| if p > 0.0 { p / eta + p0 } else { 0.0 };
     DriveLog {
         rotary_power: Some(
             (0..n)
-                .map(|i| draw(log.rig_torque[i] * log.rotary_speed[i], rotary))
+                .map(|i| draw(log.rig_torque[i] * log.rotary_speed[i], rotary, rotary_p0))
                 .collect(),
         ),
         mast_power: Some(
             (0..n)
-                .map(|i| draw(log.rig_force[i] * v[i], mast))
+                .map(|i| draw(log.rig_force[i] * v[i], mast, mast_p0))
                 .collect(),
         ),
-        pump_power: Some((0..n).map(|i| draw(flow[i] * pressure[i], pump)).collect()),
+        pump_power: Some(
+            (0..n)
+                .map(|i| draw(flow[i] * pressure[i], pump, pump_p0))
+                .collect(),
+        ),
         flow: Some(flow),
         pump_pressure: Some(pressure),
         ..log.clone()

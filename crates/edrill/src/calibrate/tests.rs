@@ -621,6 +621,8 @@ const LINEAR: PressureModel = PressureModel::Linear {
     loss_per_metre: 0.1e5,
 };
 const ETAS: [f64; 3] = [0.95 * 0.93, 0.92 * 0.93, 0.85 * 0.9];
+/// No-load losses of the three drives, W (the reference presets', 2.5 % of their ratings).
+const NO_LOADS: [f64; 3] = [707.0, 625.0, 750.0];
 
 fn bingham(plastic_viscosity: f64, yield_point: f64) -> PressureModel {
     PressureModel::Circuit {
@@ -669,13 +671,14 @@ fn pumped_log(pressure: PressureModel, flows: &[f64]) -> DriveLog {
             pressure,
             flow: &flow,
             efficiencies: ETAS,
+            no_load_losses: NO_LOADS,
         },
     )
 }
 
 fn drives_of(log: &DriveLog, pressure: &PressureModel) -> DriveCalibration {
     let seg = segment(log, &Segmenter::default());
-    calibrate_drives(log, &seg, pressure).unwrap()
+    calibrate_drives(log, &seg, pressure, NO_LOADS).unwrap()
 }
 
 fn value(c: &DriveCalibration, kind: ParameterKind) -> f64 {
@@ -726,6 +729,7 @@ fn a_noiseless_log_gives_back_its_pump_law_and_drive_efficiencies() {
         for (kind, eta) in EFFICIENCIES.iter().zip(ETAS) {
             approx::assert_relative_eq!(value(&c, *kind), eta, max_relative = 1e-9);
         }
+
         assert!(
             c.pressure_residuals.len() > 100,
             "{}",
@@ -912,9 +916,9 @@ fn the_drives_bootstrap_agrees_with_their_covariance_intervals() {
     for (truth, given) in [(LINEAR, LINEAR), (bingham(0.015, 10.0), bingham(0.03, 5.0))] {
         let log = synthetic::noisy(&pumped_log(truth, &FLOWS), &noise, 42);
         let seg = segment(&log, &Segmenter::default());
-        let c = calibrate_drives(&log, &seg, &given).unwrap();
+        let c = calibrate_drives(&log, &seg, &given, NO_LOADS).unwrap();
         assert_eq!(c.parameters.len(), 5);
-        let b = bootstrap_drives(&log, &seg, &given, &c, 200, 7).unwrap();
+        let b = bootstrap_drives(&log, &seg, &given, NO_LOADS, &c, 200, 7).unwrap();
         assert_bootstrap_agrees(&c.parameters, &b, 200);
     }
 }
@@ -1139,4 +1143,22 @@ fn with_spikes_gaps_and_a_clipped_sensor_the_intervals_still_cover_the_truth() {
         said.contains("are left out") && said.contains("a sensor's limit"),
         "{said}"
     );
+}
+
+#[test]
+fn a_held_no_load_loss_is_taken_off_the_input_and_a_bad_one_refused() {
+    // The log drawn with the drives' no-load losses gives back η to 1e-9 with them held; held
+    // at 0 instead, the loss goes into the slope and η comes out lower.
+    let log = pumped_log(LINEAR, &FLOWS);
+    let seg = segment(&log, &Segmenter::default());
+    let held = calibrate_drives(&log, &seg, &LINEAR, NO_LOADS).unwrap();
+    let none = calibrate_drives(&log, &seg, &LINEAR, [0.0; 3]).unwrap();
+    for (kind, eta) in EFFICIENCIES.iter().zip(ETAS) {
+        approx::assert_relative_eq!(value(&held, *kind), eta, max_relative = 1e-9);
+        assert!(value(&none, *kind) < 0.99 * eta, "{}", kind.name());
+    }
+    for bad in [f64::NAN, -1.0, f64::INFINITY] {
+        let e = calibrate_drives(&log, &seg, &LINEAR, [0.0, bad, 0.0]).unwrap_err();
+        assert!(e.to_string().contains("no-load loss"), "{e}");
+    }
 }

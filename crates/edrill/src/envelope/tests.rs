@@ -103,12 +103,13 @@ fn one_point_matches_the_separate_models() {
         split.torque + friction,
         max_relative = 1e-6
     );
-    // Pump: Q = 4·A·v; 40 bar at 200 m; shaft Q·Δp/0.85.
+    // Pump: Q = 4·A·v; 40 bar at 200 m; shaft Q·Δp/0.85, through the drive with its
+    // no-load 750 W.
     assert_relative_eq!(p.flow, 4.0 * area * v, max_relative = 1e-12);
     assert_relative_eq!(p.pressure.total, 40e5, max_relative = 1e-12);
     assert_relative_eq!(
         p.pump_electric,
-        p.flow * 40e5 / 0.85 / (0.97 * 0.93),
+        p.flow * 40e5 / 0.85 / (0.97 * 0.93) + 750.0,
         max_relative = 1e-12
     );
     assert_relative_eq!(
@@ -296,7 +297,7 @@ fn tightened(cut: &Cut, rig: &Rig, which: Tighten, factor: f64) -> (Cut, Rig) {
         Drive {
             motor: DriveCurve::ConstantPower(e),
             gearbox: Gearbox { ..d.gearbox },
-            motor_efficiency: d.motor_efficiency,
+            ..d.clone()
         }
     };
     match which {

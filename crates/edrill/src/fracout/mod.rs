@@ -770,6 +770,10 @@ pub fn job_phases(input: &JobCheckInput) -> Result<JobCheck, Error> {
         let (Phase::Drilling(pass), Some(holes)) = (phase, holes) else {
             continue;
         };
+        // A trip-in cuts nothing and circulates gently if at all: its pressures are not checked.
+        if pass.kind == PhaseKind::TripIn {
+            continue;
+        }
         let flow = pass.flow()?;
         let d = pass.tool.diameter();
         let mut behind = holes.behind;

@@ -2,12 +2,14 @@
 //! profile and its energy per phase (paper section 4, Figures 13, 15, 16, 18, Table III).
 //!
 //! Steps are taken where something changes ([`Stepping::Adaptive`], the default). A timed
-//! activity (rod handling, tracking, anchoring, a tool change) draws a constant power: one step
+//! activity (rod handling, tracking, turning on site, anchoring, a tool change) draws a constant
+//! power: one step
 //! for its whole timer. A quasi-static stroke at constant commands has loads that change slowly
 //! with the tool's position: steps of [`STROKE_FRACTION`] of a rod (whole controller steps),
 //! with the loads at both ends of each step, their mean as its power. Where something switches
 //! within a long step the controller step (`Job::control_step`) takes over for its span, as the
-//! fixed stepping would: a drive or pump limit broken at either end, a battery that would not
+//! fixed stepping would: a drive or pump limit broken at either end, a drive that starts or
+//! stops delivering power between them (its no-load loss switches), a battery that would not
 //! deliver the whole step ([`EnergySource::draw_whole`]); the dynamic string's strokes always
 //! take controller steps. Steps are cut short so that a stroke ends exactly at the end of the
 //! mast's travel, and a timed step exactly on its timer. [`Stepping::Fixed`] takes the
@@ -33,8 +35,10 @@
 //! state; the parts that stand alone are submodules (`state`, the phases' `result`, `returns`).
 //!
 //! Power of each consumer is its mechanical (or hydraulic shaft) output; each drive's loss is
-//! `P/η − P` and is reported as one more consumer, so the consumers add up to the electrical power
-//! drawn. A drive that is driven backwards (the mast holding back the string's weight) brakes into
+//! its input less its output ([`Drive::input_power`]: `P/η − P`, plus its no-load loss while it
+//! delivers) and is reported as one more consumer, so the consumers add up to the electrical
+//! power drawn. After a ream has brought the string home, a trip-in ([`PhaseKind::TripIn`]) runs
+//! it back out for the pullback, as a pilot without a cut. A drive that is driven backwards (the mast holding back the string's weight) brakes into
 //! a resistor: its power is not recovered.
 //!
 //! Left out here: a dynamic string in the pilot bore and the pullback, start-up transients of
@@ -62,11 +66,6 @@ use serde::Serialize;
 pub use state::Interruption;
 use state::{Activity, HandlingStep, Observation, PhaseKind, State, Transition};
 use std::ops::ControlFlow;
-
-/// Efficiency of a drive from the grid to its output: gearbox and motor with inverter.
-fn drive_efficiency(drive: &Drive) -> f64 {
-    drive.gearbox.efficiency * drive.motor_efficiency
-}
 
 impl Default for Handling {
     /// Typical of an automatic rod loader on a mid-size rig: about 75 s per rod.
@@ -198,6 +197,11 @@ pub struct SiteMove {
     pub anchoring_time: f64,
     /// Power of the anchoring system, W.
     pub anchoring_power: f64,
+    /// Heading the rig turns through on site, rad: to line up with the bore before anchoring,
+    /// or to turn away after lifting the anchors (0: none).
+    pub turning: f64,
+    /// Radius of those turns at the rig's centre, m.
+    pub turn_radius: f64,
 }
 
 /// A phase of the plan with its data.
@@ -398,13 +402,20 @@ struct Prepared {
     holes: Vec<Option<returns::PassHoles>>,
 }
 
-/// A site move's tracking: ground speed (m/s), traction power and drive loss (W).
+/// A site move's tracking: ground speed (m/s), traction power and drive loss (W); and its
+/// turning on site: time (s), traction power and drive loss (W).
 #[derive(Debug, Clone, Copy)]
 struct Tracking {
     speed: f64,
     power: f64,
     loss: f64,
+    turn_time: f64,
+    turn_power: f64,
+    turn_loss: f64,
 }
+
+/// Ramp of the track speeds when a turn starts from rest, m/s² (the tracks' manoeuvres').
+const TURN_ACCELERATION: f64 = 0.5;
 
 /// The F1962 pull against the length pulled in, sampled every metre or so (linear between).
 fn pipe_pull_table(pull: &Pullback) -> Result<Vec<(f64, f64)>, Error> {
@@ -507,24 +518,89 @@ impl Job {
         Ok(prepared)
     }
 
-    /// Speed and electrical power of a site move.
+    /// Speed and electrical power of a site move, and of its turning on site.
     fn tracking(&self, m: &SiteMove) -> Result<Tracking, String> {
+        let mut t = self.straight_tracking(m)?;
+        if !(m.turning >= 0.0 && m.turning.is_finite()) {
+            return Err(format!("turning {} rad must be finite and ≥ 0", m.turning));
+        }
+        if m.turning == 0.0 {
+            return Ok(t);
+        }
+        if !(m.turn_radius > 0.0 && m.turn_radius.is_finite()) {
+            return Err(format!("turn radius {} m must be positive", m.turn_radius));
+        }
+        let arc = m.turning * m.turn_radius;
         let eta = self.traction_efficiency;
         match &m.traction {
-            _ if m.distance <= 0.0 => Ok(Tracking {
-                speed: 0.0,
-                power: 0.0,
-                loss: 0.0,
-            }),
+            // The given speed and power hold in the turns too.
             Traction::Given { speed, power } => {
-                if !(*speed > 0.0 && speed.is_finite()) {
-                    return Err("tracking needs a positive speed".into());
+                let power = power.max(0.0);
+                (t.turn_time, t.turn_power, t.turn_loss) =
+                    (arc / speed, power, power / eta - power);
+            }
+            // A turn from rest at the asked speed, by the undercarriage's dynamic model.
+            Traction::Undercarriage {
+                vehicle,
+                soil,
+                asked_speed,
+            } => {
+                if !(*asked_speed > 0.0 && asked_speed.is_finite()) {
+                    return Err("turning on site needs a positive speed".into());
                 }
-                let (power, loss) = Self::drive(*power, eta);
+                let manoeuvre = crate::tracks::Manoeuvre {
+                    name: "turn on site".into(),
+                    command: crate::tracks::Command::Turn {
+                        radius: m.turn_radius,
+                        speed: *asked_speed,
+                    },
+                    slope: 0.0,
+                    duration: arc / asked_speed + asked_speed / TURN_ACCELERATION,
+                    reference_acceleration: TURN_ACCELERATION,
+                };
+                let run = crate::tracks::simulate(vehicle, soil, &manoeuvre, &Default::default())
+                    .map_err(|e| format!("turning on site: {e}"))?;
+                if run.distance < 0.9 * arc || run.rolled_back || run.overspeed {
+                    return Err(format!(
+                        "turning on site: the rig covers {:.1} m of the {arc:.1} m turn of radius \
+                         {} m in {:.0} s: its tracks cannot turn it at this radius",
+                        run.distance, m.turn_radius, run.duration
+                    ));
+                }
+                let electrical = run.energy_drawn / run.duration;
+                (t.turn_time, t.turn_power, t.turn_loss) = (
+                    run.duration,
+                    electrical * eta,
+                    electrical - electrical * eta,
+                );
+            }
+        }
+        Ok(t)
+    }
+
+    /// Speed and electrical power of a site move's straight run.
+    fn straight_tracking(&self, m: &SiteMove) -> Result<Tracking, String> {
+        let eta = self.traction_efficiency;
+        let none = Tracking {
+            speed: 0.0,
+            power: 0.0,
+            loss: 0.0,
+            turn_time: 0.0,
+            turn_power: 0.0,
+            turn_loss: 0.0,
+        };
+        match &m.traction {
+            Traction::Given { speed, .. } if !(*speed > 0.0 && speed.is_finite()) => {
+                Err("tracking needs a positive speed".into())
+            }
+            _ if m.distance <= 0.0 => Ok(none),
+            Traction::Given { speed, power } => {
+                let power = power.max(0.0);
                 Ok(Tracking {
                     speed: *speed,
                     power,
-                    loss,
+                    loss: power / eta - power,
+                    ..none
                 })
             }
             Traction::Undercarriage {
@@ -543,6 +619,7 @@ impl Job {
                     speed: m.distance / duration,
                     power: electrical * eta,
                     loss: electrical - electrical * eta,
+                    ..none
                 })
             }
         }
@@ -575,6 +652,9 @@ impl Job {
             }
             (Phase::Installation(_) | Phase::Uninstall(_), Activity::Tracking) => 0.0,
             (Phase::Installation(m) | Phase::Uninstall(m), Activity::Anchoring) => m.anchoring_time,
+            (Phase::Installation(_) | Phase::Uninstall(_), Activity::Positioning) => {
+                tracking.map_or(0.0, |t| t.turn_time)
+            }
             (Phase::ToolChange(d), _) => *d,
             (_, Activity::Handling(HandlingStep::BreakJoint)) => h.break_time,
             (_, Activity::Handling(HandlingStep::MakeJoint)) => h.make_time,
@@ -588,10 +668,11 @@ impl Job {
         }
     }
 
-    /// Electrical power of a drive delivering `mechanical` W: (consumer power, loss).
-    fn drive(mechanical: f64, efficiency: f64) -> (f64, f64) {
+    /// A drive delivering `mechanical` W: (consumer power, loss), the loss its input
+    /// ([`Drive::input_power`]) less its output.
+    fn drive(mechanical: f64, drive: &Drive) -> (f64, f64) {
         let p = mechanical.max(0.0);
-        (p, p / efficiency - p)
+        (p, drive.input_power(p) - p)
     }
 
     /// The rigid string's loads with the tool at `tool`: torque & drag with the cut and the
@@ -691,12 +772,9 @@ impl Job {
         pressure: f64,
     ) -> Consumers {
         let d = &self.rig;
-        let (rotary, rotary_loss) = Self::drive(rotary_power, drive_efficiency(&d.rotary));
-        let (mast, mast_loss) = Self::drive(mast_power, drive_efficiency(&d.mast));
-        let (pump, pump_loss) = Self::drive(
-            d.pump.power(flow, pressure),
-            drive_efficiency(&d.pump_drive),
-        );
+        let (rotary, rotary_loss) = Self::drive(rotary_power, &d.rotary);
+        let (mast, mast_loss) = Self::drive(mast_power, &d.mast);
+        let (pump, pump_loss) = Self::drive(d.pump.power(flow, pressure), &d.pump_drive);
         Consumers {
             rotary,
             mast,
@@ -868,7 +946,12 @@ impl Job {
             _ => self.rigid_stroke(prepared, pass, phase, progress.tool),
         };
         let end = self.rigid_stroke(prepared, pass, phase, progress.tool + sign * travel);
-        if start.loads.stalled.is_some() || end.loads.stalled.is_some() {
+        // A limit met, or a drive that starts or stops delivering (its no-load loss switches).
+        let running = |p: &Consumers| (p.rotary > 0.0, p.mast > 0.0, p.pump > 0.0);
+        if start.loads.stalled.is_some()
+            || end.loads.stalled.is_some()
+            || running(&start.power) != running(&end.power)
+        {
             return Err(dt);
         }
         let (a, b) = (&start.loads, &end.loads);
@@ -928,6 +1011,12 @@ impl Job {
                     power.drive_losses = tracking.loss;
                 }
             }
+            Activity::Positioning => {
+                if let Some(tracking) = prepared.tracking[phase] {
+                    power.traction = tracking.turn_power;
+                    power.drive_losses = tracking.turn_loss;
+                }
+            }
             Activity::Anchoring => {
                 if let Phase::Installation(m) | Phase::Uninstall(m) = phase_data {
                     power.auxiliaries += m.anchoring_power;
@@ -936,7 +1025,7 @@ impl Job {
             Activity::Setup => power.auxiliaries += h.loader_power,
             Activity::Handling(HandlingStep::BreakJoint | HandlingStep::MakeJoint) => {
                 (omega, torque) = (h.joint_speed, h.joint_torque);
-                let (p, loss) = Self::drive(torque * omega, drive_efficiency(&d.rotary));
+                let (p, loss) = Self::drive(torque * omega, &d.rotary);
                 power.rotary = p;
                 power.drive_losses = loss;
             }
@@ -946,7 +1035,7 @@ impl Job {
             Activity::Handling(HandlingStep::MastReturn) => {
                 // The tool stands still; the carriage runs back to the start of the next stroke.
                 force = h.carriage_force;
-                let (p, loss) = Self::drive(force * h.mast_return_speed, drive_efficiency(&d.mast));
+                let (p, loss) = Self::drive(force * h.mast_return_speed, &d.mast);
                 power.mast = p;
                 power.drive_losses = loss;
             }

@@ -2,7 +2,6 @@
 //! Table III read as mean and peak power), how it ended, and its power as the battery's
 //! samples.
 
-use super::drive_efficiency;
 use super::state::{Activity, Interruption, PhaseKind};
 use crate::rig::Rig;
 use serde::Serialize;
@@ -56,14 +55,15 @@ impl Consumers {
     }
 
     /// Electrical input of the rotary, mast and pump drives for these outputs, W: each output
-    /// over its drive's efficiency (`η_gb·η_m`, and the pump's output over `η_pump` already), as
-    /// the job draws it; with the traction, the auxiliaries and the traction drive's loss they
-    /// make up [`Consumers::total`].
+    /// through its drive ([`crate::rig::Drive::input_power`]: over `η_gb·η_m`, plus the no-load
+    /// loss; the pump's output is over `η_pump` already), as the job draws it; with the
+    /// traction, the auxiliaries and the traction drive's loss they make up
+    /// [`Consumers::total`].
     pub fn drive_inputs(&self, rig: &Rig) -> DriveInputs {
         DriveInputs {
-            rotary: self.rotary / drive_efficiency(&rig.rotary),
-            mast: self.mast / drive_efficiency(&rig.mast),
-            pump: self.pump / drive_efficiency(&rig.pump_drive),
+            rotary: rig.rotary.input_power(self.rotary),
+            mast: rig.mast.input_power(self.mast),
+            pump: rig.pump_drive.input_power(self.pump),
         }
     }
 
@@ -171,21 +171,77 @@ pub struct TableIiiRow {
 }
 
 impl TableIiiRow {
-    /// The paper's row for a phase (section 4.3, Table III).
+    /// The paper's row a phase is compared with (section 4.3, Table III). A trip-in has no row
+    /// of its own: it is compared within the pullback's, since the paper's five working phases
+    /// must take the string to the exit for the pullback somewhere, and the pullback is where
+    /// (see [`TableIiiComparison`]).
     pub const fn of(kind: PhaseKind) -> Self {
-        let (mean_kw, peak_kw) = match kind {
-            PhaseKind::Installation => (5.0, 10.0),
-            PhaseKind::PilotBore => (10.0, 20.0),
-            PhaseKind::Reaming => (20.0, 32.0),
-            PhaseKind::Pullback => (5.0, 20.0),
-            PhaseKind::Uninstall => (5.0, 10.0),
-            PhaseKind::ToolChange => (0.0, 2.0),
+        let (kind, mean_kw, peak_kw) = match kind {
+            PhaseKind::Installation => (kind, 5.0, 10.0),
+            PhaseKind::PilotBore => (kind, 10.0, 20.0),
+            PhaseKind::Reaming => (kind, 20.0, 32.0),
+            PhaseKind::TripIn | PhaseKind::Pullback => (PhaseKind::Pullback, 5.0, 20.0),
+            PhaseKind::Uninstall => (kind, 5.0, 10.0),
+            PhaseKind::ToolChange => (kind, 0.0, 2.0),
         };
         Self {
             kind,
             mean_power: mean_kw * 1e3,
             peak_power: peak_kw * 1e3,
         }
+    }
+}
+
+/// The job against one row of Table III: the phases the row covers taken together (every ream,
+/// every tool change, a trip-in with the pullback), their mean power (energy over time) and
+/// their peak.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TableIiiComparison {
+    /// The paper's row.
+    pub paper: TableIiiRow,
+    /// Time of the job's phases of the row, s.
+    pub duration: f64,
+    /// Their energy over their time, W.
+    pub mean_power: f64,
+    /// Their highest power, W.
+    pub peak_power: f64,
+}
+
+impl TableIiiComparison {
+    /// One comparison per row of Table III the job's phases cover, in the order of their first
+    /// phase.
+    pub fn of(phases: &[PhaseSummary]) -> Vec<Self> {
+        let mut rows: Vec<(Self, f64)> = Vec::new();
+        for p in phases {
+            let paper = TableIiiRow::of(p.kind);
+            let at = match rows.iter().position(|(r, _)| r.paper.kind == paper.kind) {
+                Some(at) => at,
+                None => {
+                    rows.push((
+                        Self {
+                            paper,
+                            duration: 0.0,
+                            mean_power: 0.0,
+                            peak_power: 0.0,
+                        },
+                        0.0,
+                    ));
+                    rows.len() - 1
+                }
+            };
+            let (row, energy) = &mut rows[at];
+            row.duration += p.duration;
+            *energy += p.energy;
+            row.peak_power = row.peak_power.max(p.peak_power);
+        }
+        rows.into_iter()
+            .map(|(mut row, energy)| {
+                if row.duration > 0.0 {
+                    row.mean_power = energy / row.duration;
+                }
+                row
+            })
+            .collect()
     }
 }
 

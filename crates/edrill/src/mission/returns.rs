@@ -2,8 +2,8 @@
 //! job's pump pressure and the frac-out check ([`crate::fracout::job_phases`]) so that both
 //! see the same circuit.
 //!
-//! The pilot bore has one path, the annulus of its own bit's hole around the rods back to the
-//! rig. A ream or the pullback has two ([`crate::hydraulics::return_path`]): toward the rig, the
+//! The pilot bore (and a trip-in, through the reamed hole) has one path, the annulus of its own
+//! bit's hole around the rods back to the rig. A ream or the pullback has two ([`crate::hydraulics::return_path`]): toward the rig, the
 //! hole of the pass before it around the rods; toward the far pit, the hole this pass cuts (or
 //! follows) around what lies in it behind the tool: the rods for a ream, the product pipe for a
 //! pullback that pulls one (the rods otherwise).
@@ -45,7 +45,8 @@ pub fn pass_holes(phases: &[Phase], rods_diameter: f64) -> Vec<Option<PassHoles>
             };
             let d = pass.tool.diameter();
             let holes = match (pass.kind, hole) {
-                (PhaseKind::PilotBore, _) => Some(PassHoles {
+                // A trip-in runs the rods out through the hole the last pass left, its own.
+                (PhaseKind::PilotBore | PhaseKind::TripIn, _) => Some(PassHoles {
                     hole_to_rig: d,
                     rods_diameter,
                     behind: None,

@@ -1,9 +1,10 @@
 //! The work cycle as an explicit state machine (the paper's Stateflow chart, Figures 13a/b).
 //!
 //! A job is a list of phases run in order. Inside a drilling phase the rod cycle repeats: drill
-//! one mast stroke, stop, handle a rod, resume. A pilot bore adds rods (break the spindle joint,
-//! return the mast, load a rod, make up both joints); reaming and pullback remove them (break the
-//! string joint, unload the rod, return the mast, make up the spindle to the string). Every
+//! one mast stroke, stop, handle a rod, resume. A pilot bore and a trip-in add rods (break the
+//! spindle joint, return the mast, load a rod, make up both joints); reaming and pullback remove
+//! them (break the string joint, unload the rod, return the mast, make up the spindle to the
+//! string). Every
 //! transition is a case of [`next`], a pure function of the state and what the physics observed.
 
 use serde::Serialize;
@@ -21,6 +22,10 @@ pub enum PhaseKind {
     ToolChange,
     /// Reaming: a larger tool pulled back toward the rig, rods removed one by one.
     Reaming,
+    /// Running the rods back out through the reamed hole to the exit, rods added one by one,
+    /// cutting nothing: after a ream has brought the string home, the pullback needs it at the
+    /// exit.
+    TripIn,
     /// Pulling the product pipe in behind the reamer.
     Pullback,
     /// Lifting the anchors and tracking away.
@@ -35,6 +40,7 @@ impl std::fmt::Display for PhaseKind {
             Self::PilotBore => "pilot bore",
             Self::ToolChange => "tool change",
             Self::Reaming => "reaming",
+            Self::TripIn => "trip-in",
             Self::Pullback => "pullback",
             Self::Uninstall => "uninstall",
         })
@@ -59,6 +65,7 @@ impl std::fmt::Display for Activity {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Tracking => f.write_str("tracking"),
+            Self::Positioning => f.write_str("positioning"),
             Self::Anchoring => f.write_str("anchoring"),
             Self::Setup => f.write_str("setup"),
             Self::Stroke => f.write_str("stroke"),
@@ -68,21 +75,24 @@ impl std::fmt::Display for Activity {
 }
 
 impl PhaseKind {
-    /// The string is in the hole and the mast strokes (pilot bore, reaming, pullback).
+    /// The string is in the hole and the mast strokes (pilot bore, reaming, trip-in, pullback).
     pub fn is_drilling(self) -> bool {
-        matches!(self, Self::PilotBore | Self::Reaming | Self::Pullback)
+        matches!(
+            self,
+            Self::PilotBore | Self::Reaming | Self::TripIn | Self::Pullback
+        )
     }
 
     /// Rods are added while the string goes in, removed while it comes out.
     pub fn adds_rods(self) -> bool {
-        self == Self::PilotBore
+        matches!(self, Self::PilotBore | Self::TripIn)
     }
 
     /// The handling steps between two strokes, in order.
     pub fn rod_cycle(self) -> &'static [HandlingStep] {
         use HandlingStep::*;
         match self {
-            Self::PilotBore => &[BreakJoint, MastReturn, LoadRod, MakeJoint],
+            Self::PilotBore | Self::TripIn => &[BreakJoint, MastReturn, LoadRod, MakeJoint],
             Self::Reaming | Self::Pullback => &[BreakJoint, UnloadRod, MastReturn, MakeJoint],
             _ => &[],
         }
@@ -93,7 +103,7 @@ impl PhaseKind {
             Self::Installation => Activity::Tracking,
             Self::Uninstall => Activity::Anchoring,
             Self::ToolChange => Activity::Setup,
-            Self::PilotBore | Self::Reaming | Self::Pullback => Activity::Stroke,
+            Self::PilotBore | Self::Reaming | Self::TripIn | Self::Pullback => Activity::Stroke,
         }
     }
 }
@@ -122,6 +132,8 @@ pub enum HandlingStep {
 pub enum Activity {
     /// Travelling on the tracks (into position or away).
     Tracking,
+    /// Turning on site to line up with the bore, or to leave it.
+    Positioning,
     /// Setting or lifting the anchors.
     Anchoring,
     /// Setting up a tool at the exit side.
@@ -318,8 +330,10 @@ pub fn next(plan: &[PhaseKind], state: State, seen: &Observation) -> Transition 
         })
     };
     match (kind, state.activity) {
-        (PhaseKind::Installation, Activity::Tracking) => go(Activity::Anchoring),
-        (PhaseKind::Uninstall, Activity::Anchoring) => go(Activity::Tracking),
+        (PhaseKind::Installation, Activity::Tracking) => go(Activity::Positioning),
+        (PhaseKind::Installation, Activity::Positioning) => go(Activity::Anchoring),
+        (PhaseKind::Uninstall, Activity::Anchoring) => go(Activity::Positioning),
+        (PhaseKind::Uninstall, Activity::Positioning) => go(Activity::Tracking),
         (_, Activity::Stroke) => go(Activity::Handling(kind.rod_cycle()[0])),
         (_, Activity::Handling(step)) => {
             let cycle = kind.rod_cycle();
@@ -364,6 +378,7 @@ mod tests {
     fn nothing_moves_until_the_activity_is_done() {
         for (phase, activity) in [
             (0, Tracking),
+            (0, Positioning),
             (0, Anchoring),
             (1, Stroke),
             (1, Handling(LoadRod)),
@@ -378,10 +393,14 @@ mod tests {
     }
 
     #[test]
-    fn installation_tracks_then_anchors_then_drills() {
+    fn installation_tracks_then_lines_up_then_anchors_then_drills() {
         assert_eq!(start(&PLAN), Some(at(0, Tracking)));
         assert_eq!(
             next(&PLAN, at(0, Tracking), &done()),
+            Transition::Go(at(0, Positioning))
+        );
+        assert_eq!(
+            next(&PLAN, at(0, Positioning), &done()),
             Transition::Go(at(0, Anchoring))
         );
         assert_eq!(
@@ -472,6 +491,10 @@ mod tests {
         );
         assert_eq!(
             next(&PLAN, at(5, Anchoring), &done()),
+            Transition::Go(at(5, Positioning))
+        );
+        assert_eq!(
+            next(&PLAN, at(5, Positioning), &done()),
             Transition::Go(at(5, Tracking))
         );
         assert_eq!(next(&PLAN, at(5, Tracking), &done()), Transition::Finished);

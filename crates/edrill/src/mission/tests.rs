@@ -156,6 +156,8 @@ fn energy_bookkeeping_adds_up() {
         },
         anchoring_time: 600.0,
         anchoring_power: 3000.0,
+        turning: std::f64::consts::FRAC_PI_2,
+        turn_radius: 8.0,
     };
     let pilot = Pass {
         kind: PhaseKind::PilotBore,
@@ -190,8 +192,10 @@ fn energy_bookkeeping_adds_up() {
         (1000.0 + 1500.0) * 1800.0,
         max_relative = 1e-12
     );
-    // Installation: tracking 125 s at 8 kW/0.85 + 1 kW, then 600 s at 1 + 3 kW.
-    let install = (8000.0 / 0.85 + 1000.0) * 125.0 + 4000.0 * 600.0;
+    // Installation: tracking 125 s and a quarter turn of 8 m radius (4π m at 0.8 m/s) at
+    // 8 kW/0.85 + 1 kW, then 600 s at 1 + 3 kW.
+    let turn = 4.0 * std::f64::consts::PI / 0.8;
+    let install = (8000.0 / 0.85 + 1000.0) * (125.0 + turn) + 4000.0 * 600.0;
     assert_relative_eq!(r.phases[0].energy, install, max_relative = 1e-9);
     // Mean, peak and hourly figures are consistent.
     for p in &r.phases {
@@ -205,13 +209,24 @@ fn energy_bookkeeping_adds_up() {
     }
     // The pilot adds as many rods as the reaming removes.
     assert_eq!(r.phases[1].rods_handled, r.phases[3].rods_handled);
-    // Away from tracking, the drives' electrical inputs and the auxiliaries are the whole draw
-    // (1e-12), and each input is its output over the drive's efficiency.
-    let eta = |d: &crate::rig::Drive| d.gearbox.efficiency * d.motor_efficiency;
+    // Away from the tracks, the drives' electrical inputs and the auxiliaries are the whole
+    // draw (1e-12), and each input is its output over the drive's efficiency, plus its no-load
+    // loss while it delivers (the presets': 2.5 % of their ratings).
+    let input = |d: &crate::rig::Drive, output: f64| {
+        if output > 0.0 {
+            output / (d.gearbox.efficiency * d.motor_efficiency) + d.no_load_loss
+        } else {
+            0.0
+        }
+    };
+    assert_relative_eq!(j.rig.rotary.no_load_loss, 0.025 * 9000.0 * rpm(30.0));
+    assert_relative_eq!(j.rig.mast.no_load_loss, 0.025 * 25e3);
+    assert_relative_eq!(j.rig.pump_drive.no_load_loss, 0.025 * 30e3);
+    let mut running = 0;
     for s in r
         .samples
         .iter()
-        .filter(|s| s.activity != Activity::Tracking)
+        .filter(|s| !matches!(s.activity, Activity::Tracking | Activity::Positioning))
     {
         let d = s.power.drive_inputs(&j.rig);
         assert_relative_eq!(
@@ -219,17 +234,24 @@ fn energy_bookkeeping_adds_up() {
             s.power.total(),
             max_relative = 1e-12
         );
+        let p = &s.power;
         assert_relative_eq!(
-            d.rotary * eta(&j.rig.rotary),
-            s.power.rotary,
+            d.rotary,
+            input(&j.rig.rotary, p.rotary),
             max_relative = 1e-12
         );
+        assert_relative_eq!(d.mast, input(&j.rig.mast, p.mast), max_relative = 1e-12);
         assert_relative_eq!(
-            d.pump * eta(&j.rig.pump_drive),
-            s.power.pump,
+            d.pump,
+            input(&j.rig.pump_drive, p.pump),
             max_relative = 1e-12
         );
+        running += usize::from(p.rotary > 0.0 && p.pump > 0.0);
     }
+    assert!(
+        running > 100,
+        "{running} steps with the rotary and the pump running"
+    );
 }
 
 struct Tank {
@@ -510,6 +532,8 @@ fn zero_length_phases_are_skipped_not_read_as_an_empty_battery() {
         },
         anchoring_time: 0.0,
         anchoring_power: 3000.0,
+        turning: 0.0,
+        turn_radius: 8.0,
     };
     let j = job(vec![
         Phase::Installation(still.clone()),
@@ -663,6 +687,8 @@ fn a_timed_activity_takes_one_step_for_its_whole_timer() {
         },
         anchoring_time: 600.0,
         anchoring_power: 3000.0,
+        turning: 0.0,
+        turn_radius: 8.0,
     };
     let j = job(vec![Phase::Installation(site), Phase::ToolChange(1800.0)]);
     let a = j.simulate(None).unwrap();
@@ -932,4 +958,175 @@ fn an_observer_stops_a_dynamic_stroke_inside_its_integration() {
         other => panic!("{other:?}"),
     }
     assert_eq!(repeats, 5);
+}
+
+#[test]
+fn the_drives_no_load_losses_cost_their_running_time_and_change_nothing_else() {
+    // The same pilot and ream with the presets' no-load losses and without. Closed form: the
+    // strokes run all three drives for L/v each pass; per rod, the rotary runs to break and
+    // make a joint and the mast to return the carriage (1e-9). The outputs are unchanged.
+    let plan = vec![
+        Phase::Drilling(pilot()),
+        Phase::ToolChange(1800.0),
+        Phase::Drilling(ream(10.0)),
+    ];
+    let with = job(plan.clone());
+    let mut without = job(plan);
+    for d in [
+        &mut without.rig.rotary,
+        &mut without.rig.mast,
+        &mut without.rig.pump_drive,
+    ] {
+        d.no_load_loss = 0.0;
+    }
+    let (a, b) = (
+        with.simulate(None).unwrap(),
+        without.simulate(None).unwrap(),
+    );
+    assert_eq!(a.samples.len(), b.samples.len());
+    for (s, t) in a.samples.iter().zip(&b.samples) {
+        assert_eq!(s.power.rotary, t.power.rotary);
+        assert_eq!(s.power.mast, t.power.mast);
+        assert_eq!(s.power.pump, t.power.pump);
+    }
+    let (rig, h) = (&with.rig, &with.handling);
+    let all = rig.rotary.no_load_loss + rig.mast.no_load_loss + rig.pump_drive.no_load_loss;
+    let length = with.path.length();
+    let mut expected = 0.0;
+    for (p, pass) in [(&a.phases[0], pilot()), (&a.phases[2], ream(10.0))] {
+        let rods = p.rods_handled as f64;
+        expected += length / pass.advance * all
+            + rods * (h.break_time + h.make_time) * rig.rotary.no_load_loss
+            + rods * 3.0 / h.mast_return_speed * rig.mast.no_load_loss;
+    }
+    assert_relative_eq!(a.energy() - b.energy(), expected, max_relative = 1e-9);
+    assert_relative_eq!(a.phases[1].energy, b.phases[1].energy, max_relative = 1e-15);
+}
+
+fn trip_in() -> Pass {
+    Pass {
+        kind: PhaseKind::TripIn,
+        tool: ToolFace::Pilot { diameter: 0.2 },
+        specific_energy: 0.0,
+        tool_efficiency: 1.0,
+        advance: 10.0 / 60.0,
+        rotary_speed: rpm(20.0),
+        thrust: 0.0,
+        law: crate::cutting::CuttingLaw::Paper,
+        flow_factor: 0.0,
+        flow: Some(0.0),
+        pipe: None,
+    }
+}
+
+#[test]
+fn a_trip_in_runs_the_rods_back_out_cutting_nothing_in_closed_form_time() {
+    // After a ream the rods run out again, one added per stroke as in the pilot: as many rods
+    // as the ream removed, in L/v plus a pilot's rod cycle per rod (1e-9), the pump off, the
+    // tool at the exit; the rotary and the mast deliver only the string's drag.
+    let j = job(vec![
+        Phase::Drilling(ream(10.0)),
+        Phase::Drilling(trip_in()),
+    ]);
+    let r = j.simulate(None).unwrap();
+    assert_eq!(r.ending, Ending::Finished);
+    let (ream_phase, trip) = (&r.phases[0], &r.phases[1]);
+    assert_eq!(trip.kind, PhaseKind::TripIn);
+    assert_eq!(trip.rods_handled, ream_phase.rods_handled);
+    let h = &j.handling;
+    let cycle = h.break_time + 3.0 / h.mast_return_speed + h.loader_time + h.make_time;
+    assert_relative_eq!(
+        trip.duration,
+        j.path.length() / trip_in().advance + trip.rods_handled as f64 * cycle,
+        max_relative = 1e-9
+    );
+    let samples: Vec<_> = r.samples.iter().filter(|s| s.phase == 1).collect();
+    assert!(samples.iter().all(|s| s.power.pump == 0.0 && s.flow == 0.0));
+    let last = samples.last().unwrap();
+    assert_eq!(last.activity, Activity::Stroke);
+    assert_relative_eq!(
+        last.tool_position + trip_in().advance * last.dt,
+        j.path.length(),
+        max_relative = 1e-9
+    );
+    // The string's drag only: far below the ream's cut (the stroke's rotary power).
+    let most = |p: usize| {
+        (r.samples
+            .iter()
+            .filter(|s| s.phase == p && s.activity == Activity::Stroke))
+        .map(|s| s.power.rotary)
+        .fold(0.0, f64::max)
+    };
+    assert!(
+        most(1) > 0.0 && most(1) < 0.2 * most(0),
+        "{} {}",
+        most(1),
+        most(0)
+    );
+}
+
+#[test]
+fn turning_on_site_draws_the_undercarriages_own_turn_for_its_time() {
+    // The positioning step is the tracks model's turn from rest at the asked speed: its time
+    // and electrical energy exactly (1e-12, split by the traction efficiency); a turn costs
+    // more than running straight as far (skid steering's turning resistance).
+    use crate::tracks::{Command, Manoeuvre, TerrainSoil, Vehicle};
+    let (vehicle, soil) = (
+        Vehicle::reference(),
+        TerrainSoil::preset("dry-sand").unwrap(),
+    );
+    let speed = 3.0 / 3.6;
+    let site = SiteMove {
+        distance: 0.0,
+        traction: Traction::Undercarriage {
+            vehicle: Box::new(vehicle.clone()),
+            soil: soil.clone(),
+            asked_speed: speed,
+        },
+        anchoring_time: 0.0,
+        anchoring_power: 0.0,
+        turning: std::f64::consts::FRAC_PI_2,
+        turn_radius: 8.0,
+    };
+    let j = job(vec![Phase::Installation(site)]);
+    let r = j.simulate(None).unwrap();
+    let turn: Vec<_> = (r.samples.iter())
+        .filter(|s| s.activity == Activity::Positioning)
+        .collect();
+    assert_eq!(turn.len(), 1);
+    let arc = 4.0 * std::f64::consts::PI;
+    let run = crate::tracks::simulate(
+        &vehicle,
+        &soil,
+        &Manoeuvre {
+            name: "turn".into(),
+            command: Command::Turn { radius: 8.0, speed },
+            slope: 0.0,
+            duration: arc / speed + speed / 0.5,
+            reference_acceleration: 0.5,
+        },
+        &Default::default(),
+    )
+    .unwrap();
+    assert_relative_eq!(turn[0].dt, run.duration, max_relative = 1e-12);
+    let p = &turn[0].power;
+    assert_relative_eq!(
+        (p.traction + p.drive_losses) * turn[0].dt,
+        run.energy_drawn,
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(p.traction, 0.85 * (p.traction + p.drive_losses));
+    // There and back, halved: one leg straight; the turn costs over 1.5 times it.
+    let straight = crate::tracks::transit(&vehicle, &soil, 0.0, arc, speed).unwrap();
+    assert!(run.energy_drawn > 1.5 * 0.5 * straight.energy_drawn);
+    // A turn the tracks cannot make is refused with its cause.
+    let tight = SiteMove {
+        turn_radius: 0.5,
+        ..match &j.phases[0] {
+            Phase::Installation(m) => m.clone(),
+            _ => unreachable!(),
+        }
+    };
+    let e = job(vec![Phase::Installation(tight)]).simulate(None);
+    assert!(e.is_err(), "{e:?}");
 }

@@ -159,6 +159,15 @@ impl TabulatedCurve {
         })
     }
 
+    /// Largest `effort·speed` over the table's points, W.
+    pub fn max_power(&self) -> f64 {
+        self.speeds
+            .iter()
+            .zip(&self.efforts)
+            .map(|(s, e)| s * e)
+            .fold(0.0, f64::max)
+    }
+
     /// Highest speed of the table (its last point), rad/s or m/s.
     pub fn max_speed(&self) -> f64 {
         *self.speeds.last().expect("at least two points")
@@ -236,6 +245,14 @@ impl DriveCurve {
         }
     }
 
+    /// Largest power of the curve, W: the rated power, or the table's largest `effort·speed`.
+    pub fn max_power(&self) -> f64 {
+        match self {
+            DriveCurve::ConstantPower(e) => e.rated_power(),
+            DriveCurve::Tabulated(t) => t.max_power(),
+        }
+    }
+
     /// The same curve with speeds times `speed_factor` and efforts times `effort_factor`.
     pub fn scaled(&self, speed_factor: f64, effort_factor: f64) -> Self {
         match self {
@@ -271,7 +288,17 @@ pub struct Drive {
     pub gearbox: Gearbox,
     /// Electrical-to-shaft efficiency of motor and inverter η_m.
     pub motor_efficiency: f64,
+    /// Loss while the drive delivers power, on top of `P/(η_gb·η_m)`, W: the motor's iron,
+    /// friction and windage losses and the inverter's own, taken constant at any load (the
+    /// no-load loss of IEC 60034-2-1's separation of losses); none at standstill.
+    pub no_load_loss: f64,
 }
+
+/// The no-load loss of a drive as a share of its rated output power, when its data sheet does
+/// not give one ([`Drive::typical_no_load_loss`]). An estimate: the constant losses of an IE3
+/// induction motor of 10-50 kW are about a third of its rated losses (η 92-94 %: 2-2.7 % of
+/// its rating), and an inverter's own a few tenths of a percent.
+pub const TYPICAL_NO_LOAD_SHARE: f64 = 0.025;
 
 /// A drive at one operating point.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -309,7 +336,53 @@ impl Drive {
             motor,
             gearbox,
             motor_efficiency,
+            no_load_loss: 0.0,
         })
+    }
+
+    /// The same drive with a no-load loss of `loss` W (refused unless finite and ≥ 0).
+    pub fn with_no_load_loss(self, loss: f64) -> Result<Self, Error> {
+        if !(loss >= 0.0 && loss.is_finite()) {
+            return Err(Error::invalid(
+                "no-load loss (W)",
+                "be finite and ≥ 0",
+                loss,
+            ));
+        }
+        Ok(Self {
+            no_load_loss: loss,
+            ..self
+        })
+    }
+
+    /// Largest output power, W: the motor curve's through the gearbox.
+    pub fn rated_output_power(&self) -> f64 {
+        self.motor.max_power() * self.gearbox.efficiency
+    }
+
+    /// [`TYPICAL_NO_LOAD_SHARE`] of the rated output power, W.
+    pub fn typical_no_load_loss(&self) -> f64 {
+        TYPICAL_NO_LOAD_SHARE * self.rated_output_power()
+    }
+
+    /// The same drive with [`Drive::typical_no_load_loss`] (the presets': rotary 0.71 kW,
+    /// mast 0.63 kW, pump 0.75 kW).
+    pub fn with_typical_no_load_loss(self) -> Self {
+        Self {
+            no_load_loss: self.typical_no_load_loss(),
+            ..self
+        }
+    }
+
+    /// Electrical input while the drive delivers `output` W, as a job draws it:
+    /// `output/(η_gb·η_m)` plus the no-load loss; nothing when it delivers nothing (a drive
+    /// driven backwards brakes into a resistor).
+    pub fn input_power(&self, output: f64) -> f64 {
+        if output > 0.0 {
+            output / (self.gearbox.efficiency * self.motor_efficiency) + self.no_load_loss
+        } else {
+            0.0
+        }
     }
 
     /// A drive whose curve at the output is `output`: the motor curve is derived through the
@@ -362,13 +435,16 @@ impl Drive {
         self.motor.max_speed() / self.gearbox.ratio
     }
 
-    /// Electrical input for output `effort` at output `speed`: `P/(η_gb η_m)` motoring,
-    /// `P η_gb η_m` braking, W.
+    /// Electrical input for output `effort` at output `speed`: [`Drive::input_power`]
+    /// motoring, `P η_gb η_m` braking (regenerated), W.
     #[inline]
     pub fn electrical_power(&self, effort: f64, speed: f64) -> f64 {
         let p = effort * speed;
-        let eta = self.gearbox.efficiency * self.motor_efficiency;
-        if p >= 0.0 { p / eta } else { p * eta }
+        if p >= 0.0 {
+            self.input_power(p)
+        } else {
+            p * self.gearbox.efficiency * self.motor_efficiency
+        }
     }
 
     /// The full operating point at output `effort` and `speed`.
@@ -407,6 +483,7 @@ impl Drive {
             },
             0.93,
         )
+        .map(Self::with_typical_no_load_loss)
         .expect("valid preset")
     }
 
@@ -422,6 +499,7 @@ impl Drive {
             },
             0.93,
         )
+        .map(Self::with_typical_no_load_loss)
         .expect("valid preset")
     }
 
@@ -441,6 +519,7 @@ impl Drive {
             },
             0.93,
         )
+        .map(Self::with_typical_no_load_loss)
         .expect("valid preset")
     }
 }
@@ -506,6 +585,51 @@ mod tests {
     }
 
     #[test]
+    fn the_no_load_loss_is_drawn_while_the_drive_delivers_and_only_then() {
+        // The presets' 2.5 % of their ratings: 0.025·9000 N·m·30 rpm, 0.025·25 kW, 0.025·30 kW.
+        let (r, m, p) = (
+            Drive::reference_rotary(),
+            Drive::reference_mast(),
+            Drive::reference_pump(),
+        );
+        let rotary_rating = 9000.0 * crate::units::rpm(30.0);
+        assert_relative_eq!(r.rated_output_power(), rotary_rating, max_relative = 1e-12);
+        assert_relative_eq!(r.no_load_loss, 0.025 * rotary_rating, max_relative = 1e-12);
+        assert_relative_eq!(m.no_load_loss, 625.0, max_relative = 1e-12);
+        assert_relative_eq!(p.no_load_loss, 750.0, max_relative = 1e-12);
+        // Input = P/(η_gb·η_m) + P₀ while delivering (by hand: 10 kW/(0.95·0.93) + 706.9 W),
+        // nothing at no output or driven backwards, regeneration unchanged by P₀.
+        assert_relative_eq!(
+            r.input_power(10e3),
+            10e3 / (0.95 * 0.93) + 0.025 * rotary_rating,
+            max_relative = 1e-12
+        );
+        assert_eq!(r.input_power(0.0), 0.0);
+        assert_eq!(r.input_power(-5e3), 0.0);
+        let w = crate::units::rpm(80.0);
+        assert_relative_eq!(r.electrical_power(1000.0, w), r.input_power(1000.0 * w));
+        assert_relative_eq!(
+            r.electrical_power(-1000.0, w),
+            -1000.0 * w * 0.95 * 0.93,
+            max_relative = 1e-12
+        );
+        // A drive built from its parts has none until given one; a bad one is refused.
+        let bare = Drive::from_output(r.motor.scaled(1.0, 1.0), r.gearbox, 0.9).unwrap();
+        assert_eq!(bare.no_load_loss, 0.0);
+        assert_eq!(
+            bare.clone().with_no_load_loss(500.0).unwrap().no_load_loss,
+            500.0
+        );
+        for bad in [-1.0, f64::NAN, f64::INFINITY] {
+            let e = bare.clone().with_no_load_loss(bad).unwrap_err().to_string();
+            assert!(e.contains("no-load loss"), "{e}");
+        }
+        // A tabulated curve's rating is its largest effort·speed.
+        let t = TabulatedCurve::new(&[(0.0, 100.0), (10.0, 100.0), (20.0, 40.0)]).unwrap();
+        assert_relative_eq!(t.max_power(), 1000.0);
+    }
+
+    #[test]
     fn envelope_is_continuous_at_base_speed() {
         let r = RatedCurve::reference_rotary();
         let below = r.max_effort(r.base_speed * (1.0 - 1e-12));
@@ -544,12 +668,13 @@ mod tests {
 
     #[test]
     fn electrical_power_for_an_operating_point() {
-        // Rotary 5000 N·m at 50 rpm: P = 26 180 W; input P/(0.95·0.93) = 29 632 W (1e-4).
+        // Rotary 5000 N·m at 50 rpm: P = 26 180 W; input P/(0.95·0.93) = 29 632 W plus the
+        // no-load 707 W (1e-4).
         let d = Drive::reference_rotary();
         let w = crate::units::rpm(50.0);
         let p = d.operating_point(5000.0, w);
         assert_relative_eq!(p.output_power, 26_179.9, max_relative = 1e-4);
-        assert_relative_eq!(p.electrical_power, 29_632.0, max_relative = 1e-4);
+        assert_relative_eq!(p.electrical_power, 29_632.0 + 706.86, max_relative = 1e-4);
         assert_relative_eq!(
             p.motor_torque * p.motor_speed * 0.95,
             p.output_power,
