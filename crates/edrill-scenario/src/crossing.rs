@@ -48,6 +48,7 @@
 //! undrained_strength = "50 kPa"
 //! shear_modulus = "5 MPa"
 //! k0 = 1.0                     # σ'_h/σ'_v at rest (default 1: the isotropic stress of Delft)
+//! specific_energy = "10 kWh/m3" # the job's cut in this layer (default [soil]'s; `job::strata`)
 //! ```
 //!
 //! Sizing warnings: a reamed hole under 1.5× the pipe's outer diameter for pipes over 200 mm

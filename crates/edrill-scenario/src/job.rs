@@ -37,6 +37,8 @@ pub struct JobContext<'a> {
     pub tracks: Option<&'a crate::tracks::TracksSpec>,
     /// Soil specific energy, Pa.
     pub specific_energy: Option<f64>,
+    /// The SE by depth where `[[soil.layers]]` give one ([`strata`]).
+    pub strata: Option<edrill::soils::Strata>,
     /// The bore's design, when given as one (the pipe pull needs it).
     pub design: Option<edrill::bore::HddDesign>,
     /// The drilling fluid's density, kg/m³.
@@ -156,6 +158,49 @@ fn site_move(
     })
 }
 
+/// The ground's SE by depth when a `[[soil.layers]]` entry gives its `specific_energy` (the
+/// others take `[soil]`'s), else `None`: the passes cut `[soil]`'s SE throughout.
+pub(crate) fn strata(
+    src: &Source,
+    raw: &RawScenario,
+    soil_se: Option<f64>,
+) -> R<Option<edrill::soils::Strata>> {
+    let Some(layers) = raw.soil.as_ref().and_then(|s| s.get_ref().layers.as_ref()) else {
+        return Ok(None);
+    };
+    if layers.iter().all(|l| l.get_ref().specific_energy.is_none()) {
+        return Ok(None);
+    }
+    let mut out = Vec::new();
+    for (i, l) in layers.iter().enumerate() {
+        let r = l.get_ref();
+        let f = |k: &str| format!("soil.layers[{i}].{k}");
+        let top = src.quantity(&r.top, &f("top"), D::LENGTH, "3 m", Sign::NonNegative)?;
+        let se = match (&r.specific_energy, soil_se) {
+            (Some(q), _) => src.quantity(
+                q,
+                &f("specific_energy"),
+                D::PRESSURE,
+                "10 kWh/m3",
+                Sign::Positive,
+            )?,
+            (None, Some(se)) => se,
+            (None, None) => {
+                return Err(src.error(
+                    l.span(),
+                    &f("specific_energy"),
+                    "missing: another layer gives its own, so give this one's, or [soil] \
+                     specific_energy for the layers without one, e.g. \"10 kWh/m3\"",
+                ));
+            }
+        };
+        out.push((top, se));
+    }
+    edrill::soils::Strata::new(&out)
+        .map(Some)
+        .map_err(|e| src.error(layers[0].span(), "soil.layers", e.to_string()))
+}
+
 /// The trip-in before a pullback that follows a ream: the rods run back out through the
 /// `hole` (m), cutting nothing; by default at 10 m/min and 20 rpm with the pump off.
 fn trip_in(src: &Source, raw: Option<&Spanned<RawTripIn>>, hole: f64) -> R<Pass> {
@@ -165,6 +210,7 @@ fn trip_in(src: &Source, raw: Option<&Spanned<RawTripIn>>, hole: f64) -> R<Pass>
         kind: PhaseKind::TripIn,
         tool: ToolFace::Pilot { diameter: hole },
         specific_energy: 0.0,
+        strata: None,
         tool_efficiency: 1.0,
         advance: src.quantity_or(
             &r.and_then(|r| r.advance.clone()),
@@ -347,17 +393,27 @@ fn pass(
                  of cut: remove it",
             ));
         }
-        edrill::cutting::BitRock::new(tool, contact.params(specific_energy, tool_efficiency))
-            .map_err(|e| {
-                let span = r.efficiency.as_ref().map_or(p.span(), |n| n.span());
-                src.error(span, &f("efficiency"), e.to_string())
-            })?;
+        // The law at the pass's SE and at every stratum's it may cut.
+        let strata = (ctx.strata.iter()).flat_map(|s| s.layers().iter().map(|l| l.1));
+        for se in std::iter::once(specific_energy).chain(strata) {
+            edrill::cutting::BitRock::new(tool, contact.params(se, tool_efficiency)).map_err(
+                |e| {
+                    let span = r.efficiency.as_ref().map_or(p.span(), |n| n.span());
+                    src.error(span, &f("efficiency"), e.to_string())
+                },
+            )?;
+        }
     }
     Ok((
         Pass {
             kind,
             tool,
             specific_energy,
+            // A pass's own SE holds throughout; else the ground's layers where they give one.
+            strata: match (&r.specific_energy, cuts) {
+                (None, true) => ctx.strata.clone(),
+                _ => None,
+            },
             tool_efficiency,
             law: if cuts {
                 ctx.law

@@ -595,6 +595,8 @@ pub(crate) struct RawLayer {
     pub friction_angle: Option<Q>,
     pub shear_modulus: Q,
     pub k0: Option<Spanned<f64>>,
+    /// The layer's SE for the job's cut (default: `[soil]`'s).
+    pub specific_energy: Option<Q>,
 }
 
 /// One point of the ground profile.

@@ -69,6 +69,7 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
         .map(|t| crate::tracks::resolve(src, t))
         .transpose()?;
     let product_pipe = crate::product_pipe::job_pipe(src, &raw)?;
+    let strata = crate::job::strata(src, &raw, soil.as_ref().map(|s| s.specific_energy))?;
     let job = raw
         .job
         .as_ref()
@@ -77,6 +78,7 @@ pub fn scenario(src: &Source, raw: RawScenario, base_dir: Option<&Path>) -> R<Sc
                 product_pipe: product_pipe.clone(),
                 tracks: tracks.as_ref(),
                 specific_energy: soil.as_ref().map(|s| s.specific_energy),
+                strata: strata.clone(),
                 design: bore.design.map(|(d, _)| d),
                 fluid_density,
                 flow_ratio: rig.flow_ratio,

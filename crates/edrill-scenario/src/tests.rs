@@ -617,3 +617,41 @@ fn a_scenario_read_within_a_folder_names_no_file_outside_it() {
         parse_str("t.toml", &text(file), Some(&inside)).unwrap();
     }
 }
+
+#[test]
+fn a_layers_specific_energy_layers_the_jobs_cut_and_a_bad_one_is_located() {
+    use edrill::mission::{Phase, state::PhaseKind};
+    let crossing = crate::example("crossing").unwrap().text;
+    let sand = "shear_modulus = \"20 MPa\"";
+    assert!(crossing.contains(sand));
+    let layered = crossing.replacen(sand, &format!("{sand}\nspecific_energy = \"20 kWh/m3\""), 1);
+    let s = parse_str("layered", &layered, None).unwrap();
+    let job = s.job().unwrap();
+    let passes: Vec<_> = (job.phases.iter())
+        .filter_map(|p| match p {
+            Phase::Drilling(pass) => Some(pass),
+            _ => None,
+        })
+        .collect();
+    for pass in &passes {
+        let cuts = matches!(pass.kind, PhaseKind::PilotBore | PhaseKind::Reaming);
+        assert_eq!(pass.strata.is_some(), cuts, "{:?}", pass.kind);
+        if cuts {
+            // The clay takes [soil]'s 10 kWh/m³; the sand below 3 m its own 20.
+            assert_eq!(pass.specific_energy_at(1.0), 10.0 * 3.6e6);
+            assert_eq!(pass.specific_energy_at(3.5), 20.0 * 3.6e6);
+        }
+    }
+    // Without layers' SE the passes cut [soil]'s throughout.
+    let plain = parse_str("plain", crossing, None).unwrap();
+    let job = plain.job().unwrap();
+    assert!(
+        job.phases
+            .iter()
+            .all(|p| !matches!(p, Phase::Drilling(pass) if pass.strata.is_some()))
+    );
+    let bad = crossing.replacen(sand, &format!("{sand}\nspecific_energy = \"-2 kWh/m3\""), 1);
+    let e = refuse(&bad);
+    assert_eq!(e.field, "soil.layers[1].specific_energy");
+    assert_eq!(e.line, line_of(&bad, "-2 kWh/m3"));
+}

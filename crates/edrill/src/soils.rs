@@ -109,6 +109,66 @@ pub fn clay_ground(name: &str) -> Option<ClayGround> {
     })
 }
 
+/// The ground's specific energy by depth: strata from the ground down, each from its top to the
+/// next one's top (the last one without end). The cutting side of the soil's layers; their
+/// geotechnical side is [`crate::fracout::SoilLayer`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Strata {
+    /// `(depth of the top below the ground, m; SE, Pa)`, tops increasing from 0.
+    layers: Vec<(f64, f64)>,
+}
+
+impl Strata {
+    /// From `(top depth, m; SE, Pa)` pairs from the ground down: the first at 0 m, tops
+    /// increasing, each SE positive and finite.
+    pub fn new(layers: &[(f64, f64)]) -> Result<Self, Error> {
+        if layers.is_empty() {
+            return Err(Error::NoLayers);
+        }
+        for (i, &(top, se)) in layers.iter().enumerate() {
+            let previous = if i == 0 { None } else { Some(layers[i - 1].0) };
+            let top_ok = match previous {
+                None => top == 0.0,
+                Some(p) => top > p && top.is_finite(),
+            };
+            if !top_ok {
+                return Err(Error::invalid(
+                    format!("stratum {}: top depth (m)", i + 1),
+                    if i == 0 {
+                        "be 0 (the first starts at the ground)"
+                    } else {
+                        "lie below the previous stratum's top"
+                    },
+                    top,
+                ));
+            }
+            if !(se > 0.0 && se.is_finite()) {
+                return Err(Error::invalid(
+                    format!("stratum {}: specific energy (Pa)", i + 1),
+                    "be positive and finite",
+                    se,
+                ));
+            }
+        }
+        Ok(Self {
+            layers: layers.to_vec(),
+        })
+    }
+
+    /// SE at `depth` below the ground, Pa: the stratum whose top is at or above it (the first
+    /// one above the ground).
+    pub fn at(&self, depth: f64) -> f64 {
+        let i = self.layers.partition_point(|&(top, _)| top <= depth);
+        self.layers[i.saturating_sub(1)].1
+    }
+
+    /// The strata, `(top depth, m; SE, Pa)`.
+    pub fn layers(&self) -> &[(f64, f64)] {
+        &self.layers
+    }
+}
+
 /// A set of soils looked up by name: the built-in ones plus any added.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SoilLibrary {
@@ -168,6 +228,31 @@ impl SoilLibrary {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn strata_give_each_depth_its_layers_se_and_refuse_a_bad_one() {
+        let s = Strata::new(&[(0.0, 1.0e7), (2.0, 3.0e7), (5.0, 2.0e7)]).unwrap();
+        for (depth, se) in [
+            (-1.0, 1.0e7),
+            (0.0, 1.0e7),
+            (1.99, 1.0e7),
+            (2.0, 3.0e7),
+            (4.0, 3.0e7),
+        ] {
+            assert_eq!(s.at(depth), se, "{depth}");
+        }
+        assert_eq!(s.at(50.0), 2.0e7);
+        for (bad, what) in [
+            (vec![], "at least one"),
+            (vec![(1.0, 1e7)], "top depth"),
+            (vec![(0.0, 1e7), (0.0, 2e7)], "top depth"),
+            (vec![(0.0, 1e7), (2.0, f64::NAN)], "specific energy"),
+            (vec![(0.0, -1.0)], "specific energy"),
+        ] {
+            let e = Strata::new(&bad).unwrap_err().to_string();
+            assert!(e.to_lowercase().contains(what), "{e}");
+        }
+    }
+
     use super::*;
     use approx::assert_relative_eq;
 

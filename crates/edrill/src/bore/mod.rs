@@ -233,6 +233,24 @@ impl BorePath {
         Ok(out)
     }
 
+    /// The station at measured length `s` (clamped to the path), on its arc exactly.
+    pub fn station_at(&self, s: f64) -> Station {
+        let s0 = self.nodes[0].s;
+        let s = s.clamp(s0, s0 + self.length());
+        let i = self
+            .nodes
+            .partition_point(|n| n.s <= s)
+            .clamp(1, self.nodes.len() - 1);
+        let (a, b) = (self.nodes[i - 1], self.nodes[i]);
+        let (t1, t2) = (
+            tangent(a.inclination, a.azimuth),
+            tangent(b.inclination, b.azimuth),
+        );
+        let len = b.s - a.s;
+        let (p, t) = arc_point(self.positions[i - 1], t1, t2, len, (s - a.s) / len);
+        station_from(s, p, t)
+    }
+
     /// The path's whole change of direction, rad: each arc's dogleg, summed.
     pub fn total_curvature(&self) -> f64 {
         self.nodes
@@ -319,6 +337,22 @@ mod tests {
             assert_relative_eq!(st.inclination, alpha, epsilon = 1e-12);
             assert_relative_eq!(st.y, 0.0, epsilon = 1e-12);
         }
+    }
+
+    #[test]
+    fn a_station_at_any_length_is_the_stations_own() {
+        // Against `stations` at a 0.1 m step on the reference crossing (1e-12 m), at the
+        // nodes, between them, and clamped beyond both ends.
+        let path = HddDesign::reference_crossing().path().unwrap();
+        let fine = path.stations(0.1, path.length()).unwrap();
+        for st in fine.iter().step_by(37).chain(fine.last()) {
+            let at = path.station_at(st.s);
+            for (a, b) in [(at.x, st.x), (at.z, st.z), (at.inclination, st.inclination)] {
+                assert!((a - b).abs() < 1e-12, "{} {a} {b}", st.s);
+            }
+        }
+        assert_eq!(path.station_at(-5.0).z, 0.0);
+        assert!((path.station_at(1e6).x - path.end().x).abs() < 1e-12);
     }
 
     #[test]

@@ -9,7 +9,8 @@
 //! with the loads at both ends of each step, their mean as its power. Where something switches
 //! within a long step the controller step (`Job::control_step`) takes over for its span, as the
 //! fixed stepping would: a drive or pump limit broken at either end, a drive that starts or
-//! stops delivering power between them (its no-load loss switches), a battery that would not
+//! stops delivering power between them (its no-load loss switches), a stratum's boundary crossed
+//! (a layered ground's SE, [`Pass::strata`]), a battery that would not
 //! deliver the whole step ([`EnergySource::draw_whole`]); the dynamic string's strokes always
 //! take controller steps. Steps are cut short so that a stroke ends exactly at the end of the
 //! mast's travel, and a timed step exactly on its timer. [`Stepping::Fixed`] takes the
@@ -133,6 +134,9 @@ pub struct Pass {
     pub tool: ToolFace,
     /// Specific energy of the soil `SE`, Pa (J/m³); zero for a pass that cuts nothing.
     pub specific_energy: f64,
+    /// A layered ground: the SE at the tool's depth below the entry (the ground taken level)
+    /// in place of `specific_energy`, for a pass that cuts.
+    pub strata: Option<crate::soils::Strata>,
     /// Tool efficiency η_tool.
     pub tool_efficiency: f64,
     /// Tool speed along the bore, m/s (magnitude).
@@ -154,6 +158,14 @@ pub struct Pass {
 }
 
 impl Pass {
+    /// SE where the tool is `depth` m below the entry, Pa: its stratum's, else the pass's.
+    pub fn specific_energy_at(&self, depth: f64) -> f64 {
+        match &self.strata {
+            Some(s) if self.specific_energy > 0.0 => s.at(depth),
+            _ => self.specific_energy,
+        }
+    }
+
     /// Pump flow of the pass, m³/s: the fixed flow, or `c_hidr·A·v`.
     pub fn flow(&self) -> Result<f64, Error> {
         Ok(match self.flow {
@@ -371,6 +383,8 @@ struct RigidLoads {
     flow: f64,
     pressure: f64,
     stalled: Option<Interruption>,
+    /// The SE cut at the tool, Pa.
+    specific_energy: f64,
 }
 
 /// The rigid string's loads and the electrical power at a tool position (m).
@@ -687,10 +701,11 @@ impl Job {
         };
         let omega = pass.rotary_speed;
         let mut stalled = None;
-        let cut = if pass.specific_energy > 0.0 {
+        let specific_energy = self.specific_energy_at(pass, tool);
+        let cut = if specific_energy > 0.0 {
             match pass.law.loads(
                 pass.tool,
-                pass.specific_energy,
+                specific_energy,
                 pass.tool_efficiency,
                 pass.thrust,
                 v,
@@ -759,6 +774,15 @@ impl Job {
             flow,
             pressure,
             stalled,
+            specific_energy,
+        }
+    }
+
+    /// The pass's SE with the tool at measured length `tool` ([`Pass::specific_energy_at`]).
+    fn specific_energy_at(&self, pass: &Pass, tool: f64) -> f64 {
+        match pass.strata {
+            Some(_) => pass.specific_energy_at(self.path.station_at(tool).z),
+            None => pass.specific_energy,
         }
     }
 
@@ -946,11 +970,13 @@ impl Job {
             _ => self.rigid_stroke(prepared, pass, phase, progress.tool),
         };
         let end = self.rigid_stroke(prepared, pass, phase, progress.tool + sign * travel);
-        // A limit met, or a drive that starts or stops delivering (its no-load loss switches).
+        // A limit met, a drive that starts or stops delivering (its no-load loss switches), or
+        // a stratum's boundary crossed.
         let running = |p: &Consumers| (p.rotary > 0.0, p.mast > 0.0, p.pump > 0.0);
         if start.loads.stalled.is_some()
             || end.loads.stalled.is_some()
             || running(&start.power) != running(&end.power)
+            || start.loads.specific_energy != end.loads.specific_energy
         {
             return Err(dt);
         }
@@ -1300,7 +1326,9 @@ impl Job {
             cause => cause.context(format!("the dynamic string at t = {t:.1} s")),
         };
         let area = pass.tool.area().map_err(&bad)?;
-        let w = pass.specific_energy * area * pass.advance / pass.tool_efficiency;
+        // A layered ground: the SE where the stroke starts.
+        let specific_energy = self.specific_energy_at(pass, progress.tool);
+        let w = specific_energy * area * pass.advance / pass.tool_efficiency;
         let mast_cut = pass.thrust * pass.advance;
         let envelope = |d: &Drive, what: &'static str| {
             d.output_envelope()
@@ -1318,7 +1346,7 @@ impl Job {
             string: self.string.clone(),
             face: pass.tool,
             dynamics: *dynamics,
-            specific_energy: pass.specific_energy,
+            specific_energy,
             efficiency: pass.tool_efficiency,
             law: pass.law,
             k_power: if w > mast_cut {

@@ -15,6 +15,7 @@ fn ream(se_kwh: f64) -> Pass {
             pilot_diameter: 0.08,
         },
         specific_energy: se_kwh * 3.6e6,
+        strata: None,
         tool_efficiency: 0.35,
         advance: 0.01,
         rotary_speed: rpm(80.0),
@@ -1008,6 +1009,7 @@ fn trip_in() -> Pass {
         kind: PhaseKind::TripIn,
         tool: ToolFace::Pilot { diameter: 0.2 },
         specific_energy: 0.0,
+        strata: None,
         tool_efficiency: 1.0,
         advance: 10.0 / 60.0,
         rotary_speed: rpm(20.0),
@@ -1129,4 +1131,59 @@ fn turning_on_site_draws_the_undercarriages_own_turn_for_its_time() {
     };
     let e = job(vec![Phase::Installation(tight)]).simulate(None);
     assert!(e.is_err(), "{e:?}");
+}
+
+#[test]
+fn a_layered_ground_costs_each_strata_se_over_the_length_the_tool_cuts_in_it() {
+    // A ream of the reference crossing (4 m deep) under the paper's law (a set thrust: the wall's
+    // drag does not depend on SE) in 10 kWh/m³ with 15 kWh/m³ below 3 m. Against the same ream
+    // in 10 throughout, the job draws ΔSE·A·L/η_tool/(η_gb·η_m) more, L the bore's length below
+    // 3 m (its two crossings by bisection): within 1e-3 (a controller step of 1 cm per crossing).
+    let strata = crate::soils::Strata::new(&[(0.0, 10.0 * 3.6e6), (3.0, 15.0 * 3.6e6)]).unwrap();
+    // At 0.3 m/min, within the rotary's limit in the harder stratum.
+    let base = Pass {
+        advance: 0.005,
+        ..ream(10.0)
+    };
+    let layered = Pass {
+        strata: Some(strata),
+        ..base.clone()
+    };
+    let path = HddDesign::reference_crossing().path().unwrap();
+    let crossing = |mut lo: f64, mut hi: f64| {
+        let below = |s: f64| path.station_at(s).z >= 3.0;
+        let deep_at_hi = below(hi);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if below(mid) == deep_at_hi {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let mid = 0.5 * path.length();
+    let deep = crossing(mid, path.length()) - crossing(0.0, mid);
+    assert!(deep > 100.0 && deep < 190.0, "{deep}");
+    let r = &job(vec![]).rig.rotary;
+    let area = ream(10.0).tool.area().unwrap();
+    let expected = 5.0 * 3.6e6 * area * deep / 0.35 / (r.gearbox.efficiency * r.motor_efficiency);
+    for stepping in [Stepping::Adaptive, Stepping::Fixed] {
+        let run = |pass: Pass| {
+            Job {
+                stepping,
+                ..job(vec![Phase::Drilling(pass)])
+            }
+            .simulate(None)
+            .unwrap()
+        };
+        let (a, b) = (run(layered.clone()), run(base.clone()));
+        assert_eq!(a.ending, Ending::Finished);
+        assert_relative_eq!(a.energy() - b.energy(), expected, max_relative = 1e-3);
+        // Only the rotary's cut changes (the pump's to the adaptive steps' 1e-6: the controller
+        // steps at each crossing sample its pressure elsewhere).
+        let by = |r: &JobResult| r.energy_by_consumer();
+        assert_relative_eq!(by(&a).pump, by(&b).pump, max_relative = 1e-6);
+    }
 }
