@@ -111,18 +111,38 @@ fn the_jobs_dynamic_string_is_the_torsion_sections_and_agrees_with_edrill_torsio
         .collect();
     assert!(stroke.len() >= 199, "{} samples", stroke.len());
     let run = simulate(&scenario.torsion_case().unwrap().input().unwrap()).unwrap();
-    // Same model, same stroke, same figures: 1e-9 relative.
+    // Same model, same stroke, same figures: each step's rotary power the run's work over it
+    // (its mean power), 1e-9 relative; the stroke's energy the run's work at its end (1e-9).
     let start = stroke[0].t;
+    let work = |local: f64| {
+        let i = run.samples.partition_point(|x| x.time_s <= local + 1e-9) - 1;
+        let (a, b) = (
+            &run.samples[i],
+            &run.samples[(i + 1).min(run.samples.len() - 1)],
+        );
+        let w = if b.time_s > a.time_s {
+            (local - a.time_s) / (b.time_s - a.time_s)
+        } else {
+            0.0
+        };
+        a.rotary_work_j + w * (b.rotary_work_j - a.rotary_work_j)
+    };
     for s in &stroke {
         let local = s.t - start;
-        let i = run.samples.partition_point(|x| x.time_s <= local + 1e-9) - 1;
-        let want = run.samples[i].rotary_power_w;
+        let want = (work(local + s.dt) - work(local)) / s.dt;
         assert!(
             (s.power.rotary - want.max(0.0)).abs() <= 1e-9 * want.abs().max(1.0),
             "t = {local} s: job {} W, torsion {want} W",
             s.power.rotary
         );
     }
+    let last = stroke.last().unwrap();
+    let energy: f64 = stroke.iter().map(|s| s.power.rotary * s.dt).sum();
+    let want = work(last.t + last.dt - start);
+    assert!(
+        (energy / want - 1.0).abs() < 1e-9,
+        "{energy} J against {want} J"
+    );
 }
 
 #[test]

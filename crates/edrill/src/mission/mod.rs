@@ -23,7 +23,8 @@
 //! ([`crate::cutting`]) at the tool. With [`StringModel::Dynamic`] each
 //! reaming stroke is integrated by the lumped torsional string ([`crate::torsion`], its own
 //! variable-step solver), whose rotary and mast loads and stall replace the rigid string's, and
-//! whose simulated advance moves the tool (the feed may wait for the rotary, lag or back off);
+//! whose simulated advance moves the tool (the feed may wait for the rotary, lag or back off),
+//! and whose work over each step (integrated with its state) is the step's rotary and mast power;
 //! each stroke starts from rest, as after a rod change. The mast position runs the sawtooth of
 //! Figure 16. Pipe pull in the pullback follows ASTM F1962
 //! ([`crate::pullback`]); the pump's pressure, limits and the drives come from
@@ -296,6 +297,31 @@ impl DynamicStroke {
             }
             (Some(a), _) => a.advance_distance_m + a.advance_m_s.max(0.0) * (local - a.time_s),
             (None, _) => 0.0,
+        }
+    }
+
+    /// Work the rotary and the mast have done by job time `t`, J: the torsion model's integrals,
+    /// linear between its samples, and past the run's end at its last powers.
+    fn work_at(&self, t: f64) -> (f64, f64) {
+        let local = t - self.start;
+        let s = &self.run.samples;
+        let i = s.partition_point(|x| x.time_s <= local);
+        match (i.checked_sub(1).map(|k| &s[k]), s.get(i)) {
+            (Some(a), Some(b)) if b.time_s > a.time_s => {
+                let w = (local - a.time_s) / (b.time_s - a.time_s);
+                (
+                    a.rotary_work_j + w * (b.rotary_work_j - a.rotary_work_j),
+                    a.mast_work_j + w * (b.mast_work_j - a.mast_work_j),
+                )
+            }
+            (Some(a), _) => {
+                let dt = local - a.time_s;
+                (
+                    a.rotary_work_j + a.rotary_power_w * dt,
+                    a.mast_work_j + a.mast_force_n * a.advance_m_s * dt,
+                )
+            }
+            (None, _) => (0.0, 0.0),
         }
     }
 
@@ -883,11 +909,22 @@ impl Job {
                 seen.stalled = stroke.stall(t).or(seen
                     .stalled
                     .filter(|r| matches!(r, Interruption::PumpLimit { .. })));
+                // The drives' mean power over the step, from the work the model integrated (a
+                // sample at the step's start would alias stick-slip's faster swings).
+                let ((r0, m0), (r1, m1)) = (stroke.work_at(t), stroke.work_at(t + dt));
+                let (rotary, mast) = if dt > 0.0 {
+                    ((r1 - r0) / dt, (m1 - m0) / dt)
+                } else {
+                    (
+                        sample.rotary_power_w,
+                        sample.mast_force_n * sample.advance_m_s,
+                    )
+                };
                 (
                     sample.rotary_torque_nm,
-                    sample.rotary_power_w,
+                    rotary,
                     sample.mast_force_n,
-                    sample.mast_force_n * sample.advance_m_s,
+                    mast,
                     sample.rotary_speed_rad_s,
                     sample.advance_m_s.copysign(loads.v),
                 )

@@ -497,8 +497,8 @@ fn the_dynamic_string_reports_the_blockage() {
         other => panic!("{other:?}"),
     }
     // The profile logs the string's own speeds: the rotary's torque stays within the drive's
-    // envelope at the speed it turns (1e-9), and the rotary's output is that torque times that
-    // speed (1e-12). (The crossing's dynamic job, where the rotary slows into the stall, is
+    // envelope at the speed it turns (1e-9), and its output, the mean over the step of the
+    // model's `T·ω`, within the drive's rated power (1e-9). (The crossing's dynamic job, where the rotary slows into the stall, is
     // `the_crossings_dynamic_job_keeps_its_rotary_within_its_envelope` in the CLI's tests.)
     let strokes: Vec<&ProfileStep> = r
         .samples
@@ -512,11 +512,11 @@ fn the_dynamic_string_reports_the_blockage() {
             "{} > {limit}",
             s.rig_torque
         );
-        assert_relative_eq!(
-            s.power.rotary,
-            (s.rig_torque * s.rotary_speed).max(0.0),
-            max_relative = 1e-12,
-            epsilon = 1e-9
+        let rated = j.rig.rotary.rated_output_power();
+        assert!(
+            (0.0..=rated * (1.0 + 1e-9)).contains(&s.power.rotary),
+            "{} W against {rated} W",
+            s.power.rotary
         );
     }
 }

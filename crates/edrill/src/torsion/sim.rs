@@ -324,6 +324,10 @@ pub struct TorsionSample {
     pub tool_torque_nm: f64,
     /// Sum of the wall friction torques, N·m.
     pub wall_torque_nm: f64,
+    /// Work the rotary has done since the run's start, `∫T·ω dt`, J (integrated with the state).
+    pub rotary_work_j: f64,
+    /// Work the mast has done since the run's start, `∫F·v dt`, J.
+    pub mast_work_j: f64,
 }
 
 /// Energy integrals over the run, J.
@@ -1141,6 +1145,8 @@ impl System {
             thrust_n: loads.thrust,
             tool_torque_nm: loads.tool_torque,
             wall_torque_nm: loads.wall_torque,
+            rotary_work_j: y[l.energy(E_ROTARY)],
+            mast_work_j: y[l.energy(E_MAST)],
         }
     }
 }
