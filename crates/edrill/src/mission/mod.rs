@@ -284,45 +284,40 @@ impl DynamicStroke {
         &self.run.samples[i.saturating_sub(1).min(self.run.samples.len() - 1)]
     }
 
-    /// Distance the tool has advanced by job time `t`, m: interpolated between the samples, and
-    /// past the run's end at its last advance speed.
-    fn distance_at(&self, t: f64) -> f64 {
+    /// A quantity of the samples at job time `t`: `value` linear between the samples, and past
+    /// the run's end growing at its last `rate`; 0 before the first.
+    fn between(
+        &self,
+        t: f64,
+        value: impl Fn(&crate::torsion::TorsionSample) -> f64,
+        rate: impl Fn(&crate::torsion::TorsionSample) -> f64,
+    ) -> f64 {
         let local = t - self.start;
         let s = &self.run.samples;
         let i = s.partition_point(|x| x.time_s <= local);
         match (i.checked_sub(1).map(|k| &s[k]), s.get(i)) {
             (Some(a), Some(b)) if b.time_s > a.time_s => {
                 let w = (local - a.time_s) / (b.time_s - a.time_s);
-                a.advance_distance_m + w * (b.advance_distance_m - a.advance_distance_m)
+                value(a) + w * (value(b) - value(a))
             }
-            (Some(a), _) => a.advance_distance_m + a.advance_m_s.max(0.0) * (local - a.time_s),
+            (Some(a), _) => value(a) + rate(a) * (local - a.time_s),
             (None, _) => 0.0,
         }
     }
 
+    /// Distance the tool has advanced by job time `t`, m: past the run's end at its last
+    /// advance speed.
+    fn distance_at(&self, t: f64) -> f64 {
+        self.between(t, |s| s.advance_distance_m, |s| s.advance_m_s.max(0.0))
+    }
+
     /// Work the rotary and the mast have done by job time `t`, J: the torsion model's integrals,
-    /// linear between its samples, and past the run's end at its last powers.
+    /// past the run's end at its last powers.
     fn work_at(&self, t: f64) -> (f64, f64) {
-        let local = t - self.start;
-        let s = &self.run.samples;
-        let i = s.partition_point(|x| x.time_s <= local);
-        match (i.checked_sub(1).map(|k| &s[k]), s.get(i)) {
-            (Some(a), Some(b)) if b.time_s > a.time_s => {
-                let w = (local - a.time_s) / (b.time_s - a.time_s);
-                (
-                    a.rotary_work_j + w * (b.rotary_work_j - a.rotary_work_j),
-                    a.mast_work_j + w * (b.mast_work_j - a.mast_work_j),
-                )
-            }
-            (Some(a), _) => {
-                let dt = local - a.time_s;
-                (
-                    a.rotary_work_j + a.rotary_power_w * dt,
-                    a.mast_work_j + a.mast_force_n * a.advance_m_s * dt,
-                )
-            }
-            (None, _) => (0.0, 0.0),
-        }
+        (
+            self.between(t, |s| s.rotary_work_j, |s| s.rotary_power_w),
+            self.between(t, |s| s.mast_work_j, |s| s.mast_force_n * s.advance_m_s),
+        )
     }
 
     /// Why the tool stalled, once it has by job time `t`.
