@@ -241,7 +241,7 @@ pub(crate) fn resolve(src: &Source, raw: Option<&Spanned<RawBattery>>) -> R<Batt
 }
 
 /// A temperature in K, °C or degC, as an absolute temperature (K > 0).
-fn temperature(src: &Source, q: &Option<Q>, field: &str, default: f64) -> R<f64> {
+pub(crate) fn temperature(src: &Source, q: &Option<Q>, field: &str, default: f64) -> R<f64> {
     let Some(q) = q else { return Ok(default) };
     let text = q.get_ref().0.trim();
     let parsed = [("K", 0.0), ("degC", ZERO_CELSIUS), ("°C", ZERO_CELSIUS)]

@@ -16,6 +16,10 @@
 //! max_mass = "3 t"              # the chosen parts
 //! max_charger = "10 kW"         # the largest supply the sites offer while anchored
 //!
+//! [site]                        # each optional: where the rig works (derates assembled drives)
+//! altitude = "1500 m"           # default 0 m
+//! ambient_temperature = "35 degC"  # default 20 degC
+//!
 //! [objective]
 //! minimize = ["cost"]           # cost, mass, energy; two or three: the Pareto front
 //! ```
@@ -26,14 +30,22 @@
 //! `[[pump]]`s (`max_flow`, `max_pressure`, `max_power`, `efficiency`, `motor_efficiency`,
 //! `no_load_loss`; a no-load loss not given is 2.5 % of the rating), `[[battery]]` modules
 //! (`energy`, `max_modules`) and `[[charger]]`s (`power`), each with its `name`, `mass`,
-//! `price` and `source`.
+//! `price` and `source`. Drives can also be assembled from `[[motor]]`s (`rated_torque`,
+//! `peak_torque`, `base_speed`, `max_speed`, `efficiency`, `time_constant`, `cooling` =
+//! `self-cooled` | `fan-cooled` | `water-cooled`, `stall_speed`, `stall_share`,
+//! `no_load_loss`), `[[inverter]]`s (`rated_power`, `peak_power`, `efficiency`) and
+//! `[[rotary_gear]]` / `[[mast_gear]]` units (`ratio`, `efficiency`, `max_output`,
+//! `max_input_speed`): every motor with every inverter on every gear unit is a candidate
+//! ([`edrill::rig::parts`]).
 
 use crate::error::{ScenarioError, Source};
 use crate::text::{Q, Sign};
 use edrill::battery::Charger;
 use edrill::design::{Catalogue, Limits, Module, Objective, Part, PumpSet, SeasonJob};
 use edrill::hydraulics::Pump;
-use edrill::rig::{Drive, DriveCurve, Gearbox, RatedCurve};
+use edrill::rig::{
+    Cooling, Drive, DriveCurve, GearUnit, Gearbox, Inverter, Motor, RatedCurve, Site,
+};
 use edrill::units::Dimension as D;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -51,7 +63,8 @@ pub struct DesignSpec {
     pub name: String,
     /// The season's jobs.
     pub season: Vec<SeasonJob>,
-    /// The shipped parts and the file's own.
+    /// The shipped parts and the file's own, motors, inverters and gear units assembled into
+    /// drives at the site ([`Catalogue::assembled`]).
     pub catalogue: Catalogue,
     /// What the rig must meet.
     pub limits: Limits,
@@ -66,7 +79,15 @@ struct RawSpec {
     catalogue: Option<Spanned<String>>,
     jobs: Option<Vec<Spanned<RawJob>>>,
     limits: Option<RawLimits>,
+    site: Option<RawSite>,
     objective: Option<RawObjective>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSite {
+    altitude: Option<Q>,
+    ambient_temperature: Option<Q>,
 }
 
 #[derive(Deserialize)]
@@ -105,6 +126,58 @@ struct RawCatalogue {
     battery: Vec<Spanned<RawModule>>,
     #[serde(default)]
     charger: Vec<Spanned<RawCharger>>,
+    #[serde(default)]
+    motor: Vec<Spanned<RawMotor>>,
+    #[serde(default)]
+    inverter: Vec<Spanned<RawInverter>>,
+    #[serde(default)]
+    rotary_gear: Vec<Spanned<RawGear>>,
+    #[serde(default)]
+    mast_gear: Vec<Spanned<RawGear>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotor {
+    name: String,
+    rated_torque: Q,
+    peak_torque: Option<Q>,
+    base_speed: Q,
+    max_speed: Q,
+    efficiency: Option<Spanned<f64>>,
+    time_constant: Q,
+    cooling: Option<Spanned<String>>,
+    stall_speed: Option<Q>,
+    stall_share: Option<Spanned<f64>>,
+    no_load_loss: Option<Q>,
+    mass: Q,
+    price: Spanned<f64>,
+    source: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInverter {
+    name: String,
+    rated_power: Q,
+    peak_power: Option<Q>,
+    efficiency: Option<Spanned<f64>>,
+    mass: Q,
+    price: Spanned<f64>,
+    source: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGear {
+    name: String,
+    ratio: Spanned<f64>,
+    efficiency: Option<Spanned<f64>>,
+    max_output: Q,
+    max_input_speed: Q,
+    mass: Q,
+    price: Spanned<f64>,
+    source: String,
 }
 
 #[derive(Deserialize)]
@@ -316,6 +389,154 @@ pub fn add_catalogue(name: &str, text: &str, into: &mut Catalogue) -> R<()> {
             source: r.source.clone(),
         });
     }
+    for (i, m) in raw.motor.iter().enumerate() {
+        let f = |k: &str| format!("motor[{i}].{k}");
+        let r = m.get_ref();
+        let torque = |q: &Q, k: &str| src.quantity(q, &f(k), D::TORQUE, "380 N m", Sign::Positive);
+        let speed =
+            |q: &Q, k: &str| src.quantity(q, &f(k), D::ANGULAR_SPEED, "1500 rpm", Sign::Positive);
+        let rated_torque = torque(&r.rated_torque, "rated_torque")?;
+        let peak_torque = match &r.peak_torque {
+            None => rated_torque,
+            Some(q) => {
+                let t = torque(q, "peak_torque")?;
+                if t < rated_torque {
+                    return Err(src.error(
+                        q.span(),
+                        &f("peak_torque"),
+                        "below the rated torque: the peak is what the motor gives for a short time above it",
+                    ));
+                }
+                t
+            }
+        };
+        let base_speed = speed(&r.base_speed, "base_speed")?;
+        let max_speed = speed(&r.max_speed, "max_speed")?;
+        if max_speed < base_speed {
+            return Err(src.error(r.max_speed.span(), &f("max_speed"), "below the base speed"));
+        }
+        let cooling = match &r.cooling {
+            None => Cooling::FanCooled,
+            Some(c) => match src.choice(
+                c,
+                &f("cooling"),
+                &["self-cooled", "fan-cooled", "water-cooled"],
+            )? {
+                "self-cooled" => Cooling::SelfCooled,
+                "fan-cooled" => Cooling::FanCooled,
+                _ => Cooling::WaterCooled,
+            },
+        };
+        into.motors.push(Part {
+            name: r.name.clone(),
+            item: Motor {
+                rated_torque,
+                peak_torque,
+                base_speed,
+                max_speed,
+                efficiency: src.fraction(&r.efficiency, &f("efficiency"), 0.95)?,
+                time_constant: src.quantity(
+                    &r.time_constant,
+                    &f("time_constant"),
+                    D::TIME,
+                    "30 min",
+                    Sign::Positive,
+                )?,
+                cooling,
+                stall_speed: src.quantity_or(
+                    &r.stall_speed,
+                    &f("stall_speed"),
+                    D::ANGULAR_SPEED,
+                    "3 rpm",
+                    Sign::NonNegative,
+                    0.0,
+                )?,
+                stall_share: src.fraction(&r.stall_share, &f("stall_share"), 1.0)?,
+                no_load_loss: r
+                    .no_load_loss
+                    .as_ref()
+                    .map(|q| {
+                        src.quantity(q, &f("no_load_loss"), D::POWER, "0.5 kW", Sign::NonNegative)
+                    })
+                    .transpose()?,
+            },
+            mass: src.quantity(&r.mass, &f("mass"), D::MASS, "120 kg", Sign::NonNegative)?,
+            price: money(&r.price, &f("price"))?,
+            source: r.source.clone(),
+        });
+    }
+    for (i, v) in raw.inverter.iter().enumerate() {
+        let f = |k: &str| format!("inverter[{i}].{k}");
+        let r = v.get_ref();
+        let power = |q: &Q, k: &str| src.quantity(q, &f(k), D::POWER, "30 kW", Sign::Positive);
+        let rated_power = power(&r.rated_power, "rated_power")?;
+        let peak_power = match &r.peak_power {
+            None => rated_power,
+            Some(q) => {
+                let p = power(q, "peak_power")?;
+                if p < rated_power {
+                    return Err(src.error(q.span(), &f("peak_power"), "below the rated power"));
+                }
+                p
+            }
+        };
+        into.inverters.push(Part {
+            name: r.name.clone(),
+            item: Inverter {
+                rated_power,
+                peak_power,
+                efficiency: src.fraction(&r.efficiency, &f("efficiency"), 0.98)?,
+            },
+            mass: src.quantity(&r.mass, &f("mass"), D::MASS, "20 kg", Sign::NonNegative)?,
+            price: money(&r.price, &f("price"))?,
+            source: r.source.clone(),
+        });
+    }
+    for (kind, gears, into, force) in [
+        (
+            "rotary_gear",
+            &raw.rotary_gear,
+            &mut into.rotary_gears,
+            false,
+        ),
+        ("mast_gear", &raw.mast_gear, &mut into.mast_gears, true),
+    ] {
+        for (i, g) in gears.iter().enumerate() {
+            let f = |k: &str| format!("{kind}[{i}].{k}");
+            let r = g.get_ref();
+            let (dim, eg) = if force {
+                (D::FORCE, "120 kN")
+            } else {
+                (D::TORQUE, "9000 N m")
+            };
+            into.push(Part {
+                name: r.name.clone(),
+                item: GearUnit {
+                    gearbox: Gearbox {
+                        ratio: src.number(&r.ratio, &f("ratio"), Sign::Positive, None)?,
+                        efficiency: src.fraction(&r.efficiency, &f("efficiency"), 0.95)?,
+                    },
+                    max_output_effort: src.quantity(
+                        &r.max_output,
+                        &f("max_output"),
+                        dim,
+                        eg,
+                        Sign::Positive,
+                    )?,
+                    max_input_speed: src.quantity(
+                        &r.max_input_speed,
+                        &f("max_input_speed"),
+                        D::ANGULAR_SPEED,
+                        "3000 rpm",
+                        Sign::Positive,
+                    )?,
+                },
+                mass: src.quantity(&r.mass, &f("mass"), D::MASS, "150 kg", Sign::NonNegative)?,
+                price: money(&r.price, &f("price"))?,
+                source: r.source.clone(),
+            });
+        }
+    }
     for (i, c) in raw.charger.iter().enumerate() {
         let f = |k: &str| format!("charger[{i}].{k}");
         let r = c.get_ref();
@@ -394,8 +615,56 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<DesignSpec> {
             count,
         });
     }
+    let site = match &raw.site {
+        None => Site::default(),
+        Some(s) => Site {
+            altitude: src.quantity_or(
+                &s.altitude,
+                "site.altitude",
+                D::LENGTH,
+                "1500 m",
+                Sign::NonNegative,
+                0.0,
+            )?,
+            ambient_temperature: {
+                let t = crate::battery::temperature(
+                    &src,
+                    &s.ambient_temperature,
+                    "site.ambient_temperature",
+                    Site::default().ambient_temperature,
+                )?;
+                let celsius = t - edrill::battery::ecm::ZERO_CELSIUS;
+                if let Some(q) = &s.ambient_temperature
+                    && !(-50.0..=60.0).contains(&celsius)
+                {
+                    return Err(src.error(
+                        q.span(),
+                        "site.ambient_temperature",
+                        format!("{celsius:.1} °C is not a site's air temperature (-50 to 60 °C)"),
+                    ));
+                }
+                t
+            },
+        },
+    };
+    // The parts assembled at the site, or why not, said at the site's field.
+    let catalogue = catalogue.assembled(&site).map_err(|e| {
+        let s = raw.site.as_ref();
+        let (field, q) = if e.to_string().contains("altitude") {
+            ("site.altitude", s.and_then(|s| s.altitude.as_ref()))
+        } else {
+            (
+                "site.ambient_temperature",
+                s.and_then(|s| s.ambient_temperature.as_ref()),
+            )
+        };
+        src.error(q.map_or(0..0, |q| q.span()), field, e.to_string())
+    })?;
     let limits = match &raw.limits {
-        None => Limits::default(),
+        None => Limits {
+            site,
+            ..Limits::default()
+        },
         Some(l) => Limits {
             max_duration: l
                 .max_duration
@@ -434,6 +703,7 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<DesignSpec> {
                     )
                 })
                 .transpose()?,
+            site,
         },
     };
     let objectives = match &raw.objective {

@@ -16,9 +16,14 @@ use serde::Serialize;
 pub struct DriveChoice {
     /// Its name in the catalogue.
     pub name: String,
-    /// Rated effort at the output (N·m for the rotary, N for the mast); `None` for a tabulated
-    /// curve (the catalogue's are constant-power).
+    /// Rated effort at the output (N·m for the rotary, N for the mast; an assembled drive's
+    /// peak); `None` for a tabulated curve (the catalogue's are constant-power).
     pub rated_effort: Option<f64>,
+    /// An assembled drive's continuous effort at the output below its base speed (its
+    /// standstill share aside); `None` for a drive bought whole.
+    pub continuous_effort: Option<f64>,
+    /// Its continuous power at the output, kW.
+    pub continuous_power_kw: Option<f64>,
     /// Top speed at the output (rpm for the rotary, m/s for the mast).
     pub max_speed: f64,
     /// Rated power at the output, kW; `None` for a tabulated curve.
@@ -140,6 +145,14 @@ fn drive(part: &edrill::design::Part<edrill::rig::Drive>, rotary: bool) -> Drive
     DriveChoice {
         name: part.name.clone(),
         rated_effort: env.map(|e| e.rated_effort),
+        continuous_effort: part.item.thermal.as_ref().map(|t| {
+            t.continuous.max_effort(0.0) * part.item.gearbox.ratio * part.item.gearbox.efficiency
+        }),
+        continuous_power_kw: part
+            .item
+            .thermal
+            .as_ref()
+            .map(|t| t.continuous.max_power() * part.item.gearbox.efficiency / 1e3),
         max_speed: if rotary { to_rpm(max) } else { max },
         rated_power_kw: env.map(|e| e.rated_effort * e.base_speed / 1e3),
         source: part.source.clone(),

@@ -292,6 +292,31 @@ fn bad_catalogues_are_refused_at_their_field() {
             "max_flow = \"200 L\"",
             "pump[0].max_flow",
         ),
+        (
+            "peak_torque = \"250 N m\"",
+            "peak_torque = \"100 N m\"",
+            "motor[0].peak_torque",
+        ),
+        (
+            "cooling = \"water-cooled\"",
+            "cooling = \"oil\"",
+            "motor[0].cooling",
+        ),
+        (
+            "time_constant = \"25 min\"",
+            "time_constant = \"25 kg\"",
+            "motor[0].time_constant",
+        ),
+        (
+            "peak_power = \"45 kW\"",
+            "peak_power = \"20 kW\"",
+            "inverter[0].peak_power",
+        ),
+        (
+            "max_output = \"160 kN\"",
+            "max_output = \"160 kN m\"",
+            "mast_gear[0].max_output",
+        ),
     ] {
         assert!(parts.contains(from), "{from}");
         let e =
@@ -335,12 +360,143 @@ fn an_empty_catalogue_and_a_stop_are_said() {
     let mut calls = 0;
     let e = edrill_study::design::design(&s, false, &mut |_: f64| {
         calls += 1;
-        if calls > 2 {
+        if calls > 1 {
             std::ops::ControlFlow::Break(())
         } else {
             std::ops::ControlFlow::Continue(())
         }
     })
     .unwrap_err();
-    assert!(e.to_string().contains("stopped after 2 of"), "{e}");
+    assert!(e.to_string().contains("stopped after 1 of"), "{e}");
+}
+
+/// Two motors on one inverter and one 25:1 gearbox (the catalogue text below), beside Table I's
+/// rotary bought whole, with Table I's mast, the reference pump, up to 4 LFP modules and the
+/// 10 kW charger; `site` derates them.
+fn assembled(site: edrill::rig::Site) -> DesignSpec {
+    let parts = r#"
+[[motor]]
+name = "hot 90 N m"
+rated_torque = "90 N m"
+peak_torque = "250 N m"
+base_speed = "2200 rpm"
+max_speed = "6000 rpm"
+time_constant = "25 min"
+mass = "60 kg"
+price = 2500
+source = "test"
+
+[[motor]]
+name = "cool 115 N m"
+rated_torque = "115 N m"
+peak_torque = "250 N m"
+base_speed = "2200 rpm"
+max_speed = "6000 rpm"
+time_constant = "25 min"
+mass = "68 kg"
+price = 3000
+source = "test"
+
+[[inverter]]
+name = "30 kW"
+rated_power = "30 kW"
+peak_power = "45 kW"
+mass = "15 kg"
+price = 2500
+source = "test"
+
+[[rotary_gear]]
+name = "25:1"
+ratio = 25.0
+max_output = "10 kN m"
+max_input_speed = "5000 rpm"
+mass = "180 kg"
+price = 3500
+source = "test"
+"#;
+    let mut s = example();
+    let mut own = edrill::design::Catalogue::default();
+    edrill_scenario::design::add_catalogue("test parts", parts, &mut own).unwrap();
+    let own = own.assembled(&site).unwrap();
+    let c = &mut s.catalogue;
+    keep(&["Table I rotary"], &mut c.rotary);
+    c.rotary.extend(own.rotary);
+    keep(&["Table I mast"], &mut c.mast);
+    keep(&["mud pump 200"], &mut c.pumps);
+    c.modules.retain(|m| m.name.starts_with("LFP"));
+    c.modules[0].max_count = 4;
+    keep(&["10 kW"], &mut c.chargers);
+    s.limits.site = site;
+    s
+}
+
+/// Drives assembled from parts are searched like drives bought whole: the search gives the
+/// brute force's rig. The 90 N·m motor's peak (250 N·m) does the ream, but its winding would
+/// pass its continuous rating over it: the search cuts it by its heating, and the brute force,
+/// which runs it, finds it past its rating. The 115 N·m motor's rig is the cheapest. At 3000 m
+/// (fan-cooled: 0.86 of its continuous torque) that motor is cut by heating too, and Table I's
+/// rotary is chosen.
+#[test]
+fn assembled_drives_are_searched_like_whole_ones_and_their_heating_binds() {
+    let s = assembled(edrill::rig::Site::default());
+    let fast = edrill_study::design::design(&s, false, &mut Quiet).unwrap();
+    let brute = edrill_study::design::design(&s, true, &mut Quiet).unwrap();
+    assert_eq!(summary(&fast), summary(&brute));
+    assert_eq!(brute.combinations, 3 * 4);
+    let chosen = &fast.chosen[0].rotary;
+    assert!(chosen.name.starts_with("cool 115 N m"), "{chosen:?}");
+    assert!((chosen.continuous_effort.unwrap() - 115.0 * 25.0 * 0.95).abs() < 1e-9);
+    let heating = fast.chosen[0].jobs[0].peak_use.rotary_heating;
+    assert!(
+        heating > 0.5 && heating < 1.0 / 0.95_f64.powi(2),
+        "{heating}"
+    );
+    let cut = |r: &edrill_study::design::DesignReport, name: &str| {
+        r.pruned
+            .iter()
+            .any(|p| p.name.starts_with(name) && p.why.contains("heating"))
+    };
+    assert!(cut(&fast, "hot 90 N m"), "{:?}", fast.pruned);
+    assert!(
+        brute
+            .failures
+            .iter()
+            .any(|f| f.reason.contains("rotary motor past its continuous rating")),
+        "{:?}",
+        brute.failures
+    );
+    let high = assembled(edrill::rig::Site {
+        altitude: 3000.0,
+        ambient_temperature: 293.15,
+    });
+    let r = edrill_study::design::design(&high, false, &mut Quiet).unwrap();
+    assert!(cut(&r, "cool 115 N m"), "{:?}", r.pruned);
+    assert!(r.chosen[0].rotary.name.starts_with("Table I rotary"));
+}
+
+/// A site beyond what its parts' derating covers is refused at its field: an inverter above
+/// 40 °C, a motor above 3000 m.
+#[test]
+fn a_site_beyond_the_derating_tables_is_refused_at_its_field() {
+    let base = edrill_scenario::study_example("design").unwrap().text;
+    for (site, field) in [
+        (
+            "[site]\nambient_temperature = \"45 degC\"\n",
+            "site.ambient_temperature",
+        ),
+        ("[site]\naltitude = \"3500 m\"\n", "site.altitude"),
+        ("[site]\naltitude = \"high\"\n", "site.altitude"),
+        (
+            "[site]\nambient_temperature = \"45 K\"\n",
+            "site.ambient_temperature",
+        ),
+    ] {
+        let text = format!("{base}\n{site}");
+        let e = parse("d.toml", &text, None).unwrap_err();
+        assert_eq!(e.field, field, "{site}: {e}");
+        assert!(e.line > 0, "{e}");
+    }
+    let ok = format!("{base}\n[site]\naltitude = \"1500 m\"\nambient_temperature = \"35 degC\"\n");
+    let s = parse("d.toml", &ok, None).unwrap();
+    assert_eq!(s.limits.site.altitude, 1500.0);
 }

@@ -24,15 +24,25 @@
 //!   depend on it) while price and mass grow, so for each drive set, module and charger only the
 //!   smallest feasible count can be best or on the front; it is found by bisection.
 //!
-//! Left out: combinations that share a motor between drives, inverters as parts of their own,
-//! derating with altitude or temperature, a season's calendar (charging between jobs), the
-//! tracks and their traction motors.
+//! - **drives matched or beaten cut too**: of two drives for the same place that both meet
+//!   every need, the one no cheaper, no lighter, no more efficient and with no smaller no-load
+//!   loss can never do better (the jobs' loads do not depend on the drive, and its energy only
+//!   falls with a better efficiency), so it is cut.
+//!
+//! Drives are bought whole, or assembled from a motor, an inverter and a gear unit of the
+//! catalogue (every combination, [`Catalogue::assembled`], derated for the [`Site`] by
+//! [`crate::rig::parts`]). An assembled drive runs the job on its peak curve, and its winding's
+//! heating over each job ([`Drive::heating`]) must stay within its continuous rating: a
+//! [`Use`] like any other limit.
+//!
+//! Left out: combinations that share a motor between drives, a season's calendar (charging
+//! between jobs), the tracks and their traction motors.
 
 use crate::Error;
 use crate::battery::{Charger, Pack, SocCounter};
 use crate::hydraulics::Pump;
-use crate::mission::{Ending, Job, JobResult};
-use crate::rig::{Drive, DriveCurve, Gearbox, RatedCurve};
+use crate::mission::{Ending, Job, JobResult, ProfileStep};
+use crate::rig::{Drive, DriveCurve, GearUnit, Gearbox, Inverter, Motor, RatedCurve, Site};
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
@@ -80,16 +90,65 @@ pub struct Module {
 /// The parts one can buy.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Catalogue {
-    /// Rotary drives, at the spindle.
+    /// Rotary drives bought whole, at the spindle.
     pub rotary: Vec<Part<Drive>>,
-    /// Mast drives, at the carriage.
+    /// Mast drives bought whole, at the carriage.
     pub mast: Vec<Part<Drive>>,
+    /// Motors, for drives assembled from parts.
+    pub motors: Vec<Part<Motor>>,
+    /// Their inverters.
+    pub inverters: Vec<Part<Inverter>>,
+    /// Gear units for the rotary.
+    pub rotary_gears: Vec<Part<GearUnit>>,
+    /// Gear units (rack and pinion) for the mast.
+    pub mast_gears: Vec<Part<GearUnit>>,
     /// Mud pumps with their drives.
     pub pumps: Vec<Part<PumpSet>>,
     /// Battery modules.
     pub modules: Vec<Module>,
     /// Chargers (the site's supply while anchored).
     pub chargers: Vec<Part<Charger>>,
+}
+
+impl Catalogue {
+    /// This catalogue with every motor, inverter and gear unit assembled into rotary and mast
+    /// drives at `site` (after those bought whole), named `motor + inverter + gear unit`, their
+    /// masses and prices summed; the parts lists then empty (so assembling again changes
+    /// nothing).
+    pub fn assembled(&self, site: &Site) -> Result<Catalogue, Error> {
+        let mut c = Catalogue {
+            motors: Vec::new(),
+            inverters: Vec::new(),
+            rotary_gears: Vec::new(),
+            mast_gears: Vec::new(),
+            ..self.clone()
+        };
+        for (gears, into) in [
+            (&self.rotary_gears, &mut c.rotary),
+            (&self.mast_gears, &mut c.mast),
+        ] {
+            for g in gears {
+                for m in &self.motors {
+                    for i in &self.inverters {
+                        let name = format!("{} + {} + {}", m.name, i.name, g.name);
+                        let item = crate::rig::assemble(&m.item, &i.item, &g.item, site)
+                            .map_err(|e| e.context(name.clone()))?;
+                        into.push(Part {
+                            item,
+                            mass: m.mass + i.mass + g.mass,
+                            price: m.price + i.price + g.price,
+                            source: format!(
+                                "motor: {}; inverter: {}; gear: {}",
+                                m.source, i.source, g.source
+                            ),
+                            name,
+                        });
+                    }
+                }
+            }
+        }
+        Ok(c)
+    }
 }
 
 /// One job of the season.
@@ -118,6 +177,8 @@ pub struct Limits {
     pub max_mass: Option<f64>,
     /// The largest supply the sites offer, W: a larger charger is not a candidate.
     pub max_charger: Option<f64>,
+    /// Where the rig works: the assembled drives' parts are derated for it.
+    pub site: Site,
 }
 
 impl Default for Limits {
@@ -128,6 +189,7 @@ impl Default for Limits {
             drive_margin: 0.0,
             max_mass: None,
             max_charger: None,
+            site: Site::default(),
         }
     }
 }
@@ -179,6 +241,13 @@ pub struct Use {
     pub pump_pressure: f64,
     /// Shaft power over the pump's largest.
     pub pump_power: f64,
+    /// The rotary motor's hottest over its continuous rating's temperature rise
+    /// ([`Drive::heating`]; 0 for a drive without one).
+    #[serde(default)]
+    pub rotary_heating: f64,
+    /// The mast motor's, likewise.
+    #[serde(default)]
+    pub mast_heating: f64,
 }
 
 impl Use {
@@ -190,6 +259,8 @@ impl Use {
             ("pump flow", self.pump_flow),
             ("pump pressure", self.pump_pressure),
             ("pump power", self.pump_power),
+            ("rotary heating", self.rotary_heating),
+            ("mast heating", self.mast_heating),
         ]
         .into_iter()
         .fold(
@@ -275,10 +346,14 @@ pub struct Design {
     pub failures: BTreeMap<String, usize>,
 }
 
-/// A drive with every effort times `factor`.
+/// A drive with every effort times `factor`, its continuous ones too.
 fn derated(d: &Drive, factor: f64) -> Drive {
     Drive {
         motor: d.motor.scaled(1.0, factor),
+        thermal: d.thermal.as_ref().map(|t| crate::rig::Thermal {
+            continuous: t.continuous.scaled(1.0, factor),
+            ..t.clone()
+        }),
         ..d.clone()
     }
 }
@@ -320,7 +395,19 @@ fn peak_use(r: &JobResult, rotary: &Drive, mast: &Drive, pump: &Pump) -> Use {
             f64::INFINITY
         }
     };
-    r.samples.iter().fold(Use::default(), |u, s| Use {
+    let heating = |d: &Drive, effort: fn(&ProfileStep) -> (f64, f64)| {
+        d.heating(r.samples.iter().map(|s| {
+            let (e, v) = effort(s);
+            (s.dt, e, v)
+        }))
+        .map_or(0.0, |h| h.peak)
+    };
+    let heat = Use {
+        rotary_heating: heating(rotary, |s| (s.rig_torque, s.rotary_speed)),
+        mast_heating: heating(mast, |s| (s.rig_force, s.axial_speed)),
+        ..Use::default()
+    };
+    r.samples.iter().fold(heat, |u, s| Use {
         rotary: u.rotary.max(ratio(
             s.rig_torque.abs(),
             rotary.max_output_effort(s.rotary_speed.abs()),
@@ -337,7 +424,49 @@ fn peak_use(r: &JobResult, rotary: &Drive, mast: &Drive, pump: &Pump) -> Use {
             s.flow * s.pump_pressure / pump.efficiency,
             pump.max_power,
         )),
+        ..u
     })
+}
+
+/// Of the drives `kept` (indices into `parts`, each meeting every need), those another kept
+/// one matches or beats on price, mass, efficiency and no-load loss are cut (of equal ones, the
+/// later): with that one in its place a rig is as feasible and no worse on any objective.
+fn cut_matched_or_beaten(
+    kind: &str,
+    kept: &mut Vec<usize>,
+    parts: &[Part<Drive>],
+    pruned: &mut Vec<Pruned>,
+) {
+    let key = |d: &Part<Drive>| {
+        [
+            d.price,
+            d.mass,
+            -d.item.gearbox.efficiency * d.item.motor_efficiency,
+            d.item.no_load_loss,
+        ]
+    };
+    let all = kept.clone();
+    kept.retain(|&a| {
+        let ka = key(&parts[a]);
+        let better = all.iter().find(|&&b| {
+            let kb = key(&parts[b]);
+            b != a && kb.iter().zip(&ka).all(|(x, y)| x <= y) && (kb != ka || b < a)
+        });
+        match better {
+            Some(&b) => {
+                pruned.push(Pruned {
+                    kind: kind.to_string(),
+                    name: parts[a].name.clone(),
+                    why: format!(
+                        "{} meets every need too, for no more price, mass or loss",
+                        parts[b].name
+                    ),
+                });
+                false
+            }
+            None => true,
+        }
+    });
 }
 
 /// Above this use a part is short (a hair over 1, for the steps' rounding).
@@ -373,6 +502,7 @@ pub fn design(
     search: Search,
     observer: &mut dyn FnMut(f64) -> ControlFlow<()>,
 ) -> Result<Design, Error> {
+    let catalogue = &catalogue.assembled(&limits.site)?;
     validate(season, catalogue, limits, objectives)?;
     let (shard, shards) = search.shard;
     if !(shards >= 1 && (1..=shards).contains(&shard)) {
@@ -439,14 +569,24 @@ pub fn design(
             let p = &catalogue.rotary[i];
             let d = derated(&p.item, keep);
             cut("rotary", &p.name, &|r| {
-                (peak_use(r, &d, &free, &none).rotary, "rotary torque")
+                let u = peak_use(r, &d, &free, &none);
+                if u.rotary_heating > u.rotary {
+                    (u.rotary_heating, "motor's continuous rating (heating)")
+                } else {
+                    (u.rotary, "rotary torque")
+                }
             })
         });
         mast.retain(|&i| {
             let p = &catalogue.mast[i];
             let d = derated(&p.item, keep);
             cut("mast", &p.name, &|r| {
-                (peak_use(r, &free, &d, &none).mast, "mast force")
+                let u = peak_use(r, &free, &d, &none);
+                if u.mast_heating > u.mast {
+                    (u.mast_heating, "motor's continuous rating (heating)")
+                } else {
+                    (u.mast, "mast force")
+                }
             })
         });
         pumps.retain(|&i| {
@@ -471,6 +611,12 @@ pub fn design(
                 )
             })
         });
+        for (kind, kept, parts) in [
+            ("rotary", &mut rotary, &catalogue.rotary),
+            ("mast", &mut mast, &catalogue.mast),
+        ] {
+            cut_matched_or_beaten(kind, kept, parts, &mut pruned);
+        }
     }
     let combinations = catalogue.rotary.len()
         * catalogue.mast.len()
@@ -670,6 +816,12 @@ fn evaluate(
         };
         if let Ending::Interrupted(why) = &r.ending {
             return failed(crate::explore::reason_kind(why).to_string());
+        }
+        let kept = peak_use(&r, &job.rig.rotary, &job.rig.mast, &job.rig.pump);
+        for (what, heating) in [("rotary", kept.rotary_heating), ("mast", kept.mast_heating)] {
+            if heating > SHORT {
+                return failed(format!("the {what} motor past its continuous rating"));
+            }
         }
         let lowest = r.lowest_state_of_charge();
         if let Some(max) = limits.max_duration

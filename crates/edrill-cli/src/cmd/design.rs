@@ -203,21 +203,33 @@ fn run_with_env(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<()>
                 format!("{:.1} {unit}", v / scale)
             })
         };
+        // A drive assembled from parts: its peak curve, then its continuous rating.
+        let continuous = |d: &edrill_study::design::DriveChoice, scale: f64, unit: &str| match (
+            d.continuous_effort,
+            d.continuous_power_kw,
+        ) {
+            (Some(e), Some(p)) => {
+                format!(" peak; {:.1} {unit}, {p:.1} kW continuous", e / scale)
+            }
+            _ => String::new(),
+        };
         writeln!(
             out,
-            "    rotary  {}: {}, {:.0} rpm, {}   (Table I: 9000 N m, 190 rpm, 28.3 kW)",
+            "    rotary  {}: {}, {:.0} rpm, {}{}   (Table I: 9000 N m, 190 rpm, 28.3 kW)",
             r.rotary.name,
             or_curve(r.rotary.rated_effort, 1.0, "N m"),
             r.rotary.max_speed,
-            or_curve(r.rotary.rated_power_kw, 1.0, "kW")
+            or_curve(r.rotary.rated_power_kw, 1.0, "kW"),
+            continuous(&r.rotary, 1.0, "N m")
         )?;
         writeln!(
             out,
-            "    mast    {}: {}, {:.2} m/s, {}   (Table I: 120 kN, 0.83 m/s)",
+            "    mast    {}: {}, {:.2} m/s, {}{}   (Table I: 120 kN, 0.83 m/s)",
             r.mast.name,
             or_curve(r.mast.rated_effort, 1e3, "kN"),
             r.mast.max_speed,
-            or_curve(r.mast.rated_power_kw, 1.0, "kW")
+            or_curve(r.mast.rated_power_kw, 1.0, "kW"),
+            continuous(&r.mast, 1e3, "kN")
         )?;
         writeln!(
             out,

@@ -13,8 +13,18 @@
 //! mechanical operating point `P = effort·speed`: `P/(η_gb η_m)` when motoring, `P·η_gb η_m` when
 //! braking (negative: returned to the DC bus).
 //!
-//! Left out here: field weakening shapes other than constant power, thermal (S1/S2) ratings,
-//! efficiency varying over the torque-speed plane (constant efficiencies, as the paper does).
+//! A drive may carry a [`Thermal`] rating: its curve is then the motor's peak (short-time)
+//! curve, and the continuous (S1) curve beneath it bounds how hot a duty makes the winding. The
+//! winding is one thermal body heated by copper losses (∝ torque², so ∝ `u²` with `u` the
+//! effort over the continuous effort at that speed) with time constant τ:
+//! `θ' = (u² − θ)/τ`, θ = 1 being the temperature rise of the continuous rating
+//! ([`Drive::heating`]). This is the exponentially weighted form of the data sheets' rule "RMS
+//! torque within the continuous torque" (Parker GVM manual PVD3668, 2018, §3.1.3), which holds
+//! only for duties much shorter than τ.
+//!
+//! Left out here: field weakening shapes other than constant power, iron losses apart from
+//! copper losses in the heating, efficiency varying over the torque-speed plane (constant
+//! efficiencies, as the paper does).
 
 use crate::Error;
 
@@ -292,6 +302,33 @@ pub struct Drive {
     /// friction and windage losses and the inverter's own, taken constant at any load (the
     /// no-load loss of IEC 60034-2-1's separation of losses); none at standstill.
     pub no_load_loss: f64,
+    /// The continuous rating beneath `motor` (then the peak curve), if the drive has one.
+    pub thermal: Option<Thermal>,
+}
+
+/// A motor's continuous (S1) rating beneath its peak curve, and how fast its winding heats.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Thermal {
+    /// Continuous curve at the motor shaft (N·m against rad/s).
+    pub continuous: DriveCurve,
+    /// The winding's thermal time constant τ, s.
+    pub time_constant: f64,
+    /// Below this motor speed (rad/s) the continuous torque is `stall_share` of the curve's:
+    /// at standstill one phase carries the peak of the current all the time.
+    pub stall_speed: f64,
+    /// The share of the continuous torque allowed below `stall_speed`, (0, 1].
+    pub stall_share: f64,
+}
+
+/// The hottest a duty makes a drive's winding.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Heating {
+    /// The highest θ: the temperature rise over the continuous rating's (1 = at the rating).
+    pub peak: f64,
+    /// When it was reached, s from the duty's start.
+    pub at: f64,
 }
 
 /// The no-load loss of a drive as a share of its rated output power, when its data sheet does
@@ -337,7 +374,68 @@ impl Drive {
             gearbox,
             motor_efficiency,
             no_load_loss: 0.0,
+            thermal: None,
         })
+    }
+
+    /// The same drive with a continuous rating beneath its curve (refused unless τ is positive
+    /// and finite and the stall share in (0, 1]).
+    pub fn with_thermal(self, thermal: Thermal) -> Result<Self, Error> {
+        crate::error::positive("thermal time constant (s)", thermal.time_constant)?;
+        unit_interval("stall share of the continuous torque", thermal.stall_share)?;
+        crate::error::non_negative("stall speed (rad/s)", thermal.stall_speed)?;
+        Ok(Self {
+            thermal: Some(thermal),
+            ..self
+        })
+    }
+
+    /// Largest continuous effort at the output at output speed `speed`, when the drive has a
+    /// continuous rating.
+    pub fn continuous_output_effort(&self, speed: f64) -> Option<f64> {
+        let th = self.thermal.as_ref()?;
+        let motor_speed = (speed * self.gearbox.ratio).abs();
+        let stall = if motor_speed < th.stall_speed {
+            th.stall_share
+        } else {
+            1.0
+        };
+        Some(
+            th.continuous.max_effort(motor_speed)
+                * stall
+                * self.gearbox.ratio
+                * self.gearbox.efficiency,
+        )
+    }
+
+    /// The winding's heating over a duty of `(dt, effort, speed)` steps at the output, each
+    /// held for its `dt` s, from cold (θ = 0): `θ ← u² + (θ − u²)·e^(−dt/τ)`, exact for a
+    /// step held constant. `None` without a continuous rating; an effort where the continuous
+    /// effort is 0 heats without bound (θ = ∞).
+    pub fn heating(&self, duty: impl IntoIterator<Item = (f64, f64, f64)>) -> Option<Heating> {
+        let tau = self.thermal.as_ref()?.time_constant;
+        let (mut theta, mut t) = (0.0_f64, 0.0);
+        let mut hottest = Heating { peak: 0.0, at: 0.0 };
+        for (dt, effort, speed) in duty {
+            let limit = self.continuous_output_effort(speed)?;
+            let u2 = if effort == 0.0 {
+                0.0
+            } else if limit > 0.0 {
+                (effort / limit).powi(2)
+            } else {
+                f64::INFINITY
+            };
+            theta = if u2.is_infinite() {
+                f64::INFINITY
+            } else {
+                u2 + (theta - u2) * (-dt / tau).exp()
+            };
+            t += dt;
+            if theta > hottest.peak {
+                hottest = Heating { peak: theta, at: t };
+            }
+        }
+        Some(hottest)
     }
 
     /// The same drive with a no-load loss of `loss` W (refused unless finite and ≥ 0).
@@ -557,6 +655,100 @@ impl RatedCurve {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    /// A drive of 1000 N·m peak and 500 N·m continuous at the output (1:1, lossless), τ 600 s,
+    /// its standstill share 0.7 below 0.5 rad/s.
+    fn heated() -> Drive {
+        let curve = |t: f64| DriveCurve::ConstantPower(RatedCurve::new(t, 10.0, 20.0).unwrap());
+        Drive::new(
+            curve(1000.0),
+            Gearbox {
+                ratio: 1.0,
+                efficiency: 1.0,
+            },
+            1.0,
+        )
+        .unwrap()
+        .with_thermal(Thermal {
+            continuous: curve(500.0),
+            time_constant: 600.0,
+            stall_speed: 0.5,
+            stall_share: 0.7,
+        })
+        .unwrap()
+    }
+
+    /// The winding's θ against the first-order closed form `u²(1 − e^(−t/τ))` (1e-12), the
+    /// same whatever the steps (one of 900 s or 900 of 1 s), the time a 1.2× load takes to
+    /// reach the rating `−τ·ln(1 − 1/u²)` (either side within 1 s), and the data sheets'
+    /// RMS rule for a duty much shorter than τ (2 s off, 2 s at u: θ → u²/2, within 0.2 %).
+    #[test]
+    fn the_winding_heats_as_a_first_order_body_and_meets_the_rms_rule() {
+        let d = heated();
+        let (tau, u) = (600.0_f64, 1.2_f64);
+        let effort = 500.0 * u;
+        let one = d.heating([(900.0, effort, 5.0)]).unwrap();
+        let closed = u * u * (1.0 - (-900.0 / tau).exp());
+        assert_relative_eq!(one.peak, closed, max_relative = 1e-12);
+        assert_relative_eq!(one.at, 900.0);
+        let many = d.heating((0..900).map(|_| (1.0, effort, 5.0))).unwrap();
+        assert_relative_eq!(many.peak, closed, max_relative = 1e-12);
+        let reach = -tau * (1.0 - 1.0 / (u * u)).ln();
+        assert!(d.heating([(reach - 1.0, effort, 5.0)]).unwrap().peak < 1.0);
+        assert!(d.heating([(reach + 1.0, effort, 5.0)]).unwrap().peak > 1.0);
+        // Off again: the winding cools, its peak stays where the load ended.
+        let cooled = d
+            .heating([(300.0, effort, 5.0), (600.0, 0.0, 0.0)])
+            .unwrap();
+        assert_relative_eq!(cooled.at, 300.0);
+        let rms = d
+            .heating((0..5000).flat_map(|_| [(2.0, 0.0, 5.0), (2.0, effort, 5.0)]))
+            .unwrap();
+        assert_relative_eq!(rms.peak, u * u / 2.0, max_relative = 2e-3);
+        // The continuous power above the base speed: 500 N·m·10 rad/s / 15 rad/s.
+        assert_relative_eq!(
+            d.continuous_output_effort(15.0).unwrap(),
+            500.0 * 10.0 / 15.0,
+            max_relative = 1e-12
+        );
+        // A drive without a rating has no heating.
+        assert!(
+            Drive::reference_rotary()
+                .heating([(1.0, 1.0, 1.0)])
+                .is_none()
+        );
+    }
+
+    /// At standstill (below the stall speed) the continuous torque is 0.7 of the rating: 500 N·m
+    /// held there heats to 1/0.7² of what it does turning; past the top speed nothing is
+    /// continuous and any effort is past the rating.
+    #[test]
+    fn a_stalled_motor_heats_faster_and_refusals_are_said() {
+        let d = heated();
+        let turning = d.heating([(1e5, 500.0, 1.0)]).unwrap().peak;
+        let stalled = d.heating([(1e5, 500.0, 0.1)]).unwrap().peak;
+        assert_relative_eq!(turning, 1.0, max_relative = 1e-12);
+        assert_relative_eq!(stalled, 1.0 / 0.49, max_relative = 1e-12);
+        assert!(d.heating([(1.0, 1.0, 25.0)]).unwrap().peak.is_infinite());
+        let base = Drive::reference_rotary();
+        let th = d.thermal.clone().unwrap();
+        for bad in [
+            Thermal {
+                time_constant: 0.0,
+                ..th.clone()
+            },
+            Thermal {
+                stall_share: 1.5,
+                ..th.clone()
+            },
+            Thermal {
+                stall_speed: f64::NAN,
+                ..th.clone()
+            },
+        ] {
+            assert!(base.clone().with_thermal(bad).is_err());
+        }
+    }
 
     #[test]
     fn reference_rotary_reproduces_table_one() {

@@ -1,5 +1,6 @@
 //! What the rig is: its drives (rotary, mast, pump drive, each a motor with the one [`Gearbox`]
-//! type and its efficiencies: [`drives`]), and the mud pump ([`crate::hydraulics::Pump`]). The
+//! type and its efficiencies: [`drives`]; or assembled from a motor, an inverter and a gear
+//! unit bought apart and derated for the site: [`parts`]), and the mud pump ([`crate::hydraulics::Pump`]). The
 //! envelope ([`crate::envelope`]), the job ([`crate::mission`]) and the torsion model take their
 //! drives from here; the tracks' traction drive shares the [`Gearbox`].
 //!
@@ -7,8 +8,12 @@
 //! mechanics (a power and a time in [`crate::mission::Handling`]).
 
 pub mod drives;
+pub mod parts;
 
-pub use drives::{Drive, DriveCurve, DrivePoint, Gearbox, LimitKind, RatedCurve, TabulatedCurve};
+pub use drives::{
+    Drive, DriveCurve, DrivePoint, Gearbox, Heating, LimitKind, RatedCurve, TabulatedCurve, Thermal,
+};
+pub use parts::{Cooling, GearUnit, Inverter, Motor, Site, assemble};
 
 use crate::hydraulics::Pump;
 
