@@ -647,19 +647,10 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<DesignSpec> {
             },
         },
     };
-    // The parts assembled at the site, or why not, said at the site's field.
-    let catalogue = catalogue.assembled(&site).map_err(|e| {
-        let s = raw.site.as_ref();
-        let (field, q) = if e.to_string().contains("altitude") {
-            ("site.altitude", s.and_then(|s| s.altitude.as_ref()))
-        } else {
-            (
-                "site.ambient_temperature",
-                s.and_then(|s| s.ambient_temperature.as_ref()),
-            )
-        };
-        src.error(q.map_or(0..0, |q| q.span()), field, e.to_string())
-    })?;
+    // The parts assembled at the site (their values were checked above).
+    let catalogue = catalogue
+        .assembled(&site)
+        .map_err(|e| src.error(0..0, "catalogue", e.to_string()))?;
     let limits = match &raw.limits {
         None => Limits {
             site,

@@ -96,8 +96,10 @@ pub struct PrunedPart {
     pub kind: String,
     /// Its name.
     pub name: String,
-    /// What it falls short of.
+    /// Why: what it falls short of, the part that matches or beats it, or the site.
     pub why: String,
+    /// The part that matches or beats it, when that is why.
+    pub beaten_by: Option<String>,
 }
 
 /// Candidates that failed, by reason.
@@ -255,6 +257,7 @@ pub fn report(spec: &DesignSpec, d: &Design, brute_force: bool) -> DesignReport 
                 kind: p.kind.clone(),
                 name: p.name.clone(),
                 why: p.why.clone(),
+                beaten_by: p.beaten_by.clone(),
             })
             .collect(),
         failures: d

@@ -294,7 +294,7 @@ fn bad_catalogues_are_refused_at_their_field() {
         ),
         (
             "peak_torque = \"250 N m\"",
-            "peak_torque = \"100 N m\"",
+            "peak_torque = \"50 N m\"",
             "motor[0].peak_torque",
         ),
         (
@@ -303,8 +303,8 @@ fn bad_catalogues_are_refused_at_their_field() {
             "motor[0].cooling",
         ),
         (
-            "time_constant = \"25 min\"",
-            "time_constant = \"25 kg\"",
+            "time_constant = \"20 min\"",
+            "time_constant = \"20 kg\"",
             "motor[0].time_constant",
         ),
         (
@@ -474,29 +474,51 @@ fn assembled_drives_are_searched_like_whole_ones_and_their_heating_binds() {
     assert!(r.chosen[0].rotary.name.starts_with("Table I rotary"));
 }
 
-/// A site beyond what its parts' derating covers is refused at its field: an inverter above
-/// 40 °C, a motor above 3000 m.
+/// A site's bad value is refused at its field. A site beyond what a part's derating covers (an
+/// inverter above 40 °C, a motor above 3000 m) leaves the drives assembled with it out of the
+/// candidates, each said with the reason; the drives bought whole stay.
 #[test]
-fn a_site_beyond_the_derating_tables_is_refused_at_its_field() {
+fn a_site_beyond_the_derating_tables_leaves_its_assembled_drives_out() {
     let base = edrill_scenario::study_example("design").unwrap().text;
     for (site, field) in [
+        ("altitude = \"high\"", "site.altitude"),
+        ("altitude = \"-10 m\"", "site.altitude"),
+        ("ambient_temperature = \"45 K\"", "site.ambient_temperature"),
         (
-            "[site]\nambient_temperature = \"45 degC\"\n",
-            "site.ambient_temperature",
-        ),
-        ("[site]\naltitude = \"3500 m\"\n", "site.altitude"),
-        ("[site]\naltitude = \"high\"\n", "site.altitude"),
-        (
-            "[site]\nambient_temperature = \"45 K\"\n",
+            "ambient_temperature = \"70 degC\"",
             "site.ambient_temperature",
         ),
     ] {
-        let text = format!("{base}\n{site}");
+        let text = format!("{base}\n[site]\n{site}\n");
         let e = parse("d.toml", &text, None).unwrap_err();
         assert_eq!(e.field, field, "{site}: {e}");
         assert!(e.line > 0, "{e}");
     }
+    let shipped = shipped_catalogue();
+    let assembled = 4 * 2 * (2 + 1);
+    assert_eq!(
+        shipped.motors.len()
+            * shipped.inverters.len()
+            * (shipped.rotary_gears.len() + shipped.mast_gears.len()),
+        assembled
+    );
+    for (site, why) in [
+        ("ambient_temperature = \"45 degC\"", "inverter"),
+        ("altitude = \"3500 m\"", "at most 3000 m"),
+    ] {
+        let s = parse("d.toml", &format!("{base}\n[site]\n{site}\n"), None).unwrap();
+        assert_eq!(s.catalogue.unfit.len(), assembled, "{site}");
+        assert!(
+            s.catalogue.unfit.iter().all(|p| p.why.contains(why)),
+            "{:?}",
+            s.catalogue.unfit
+        );
+        assert_eq!(s.catalogue.rotary.len(), shipped.rotary.len());
+        assert_eq!(s.catalogue.mast.len(), shipped.mast.len());
+    }
     let ok = format!("{base}\n[site]\naltitude = \"1500 m\"\nambient_temperature = \"35 degC\"\n");
     let s = parse("d.toml", &ok, None).unwrap();
     assert_eq!(s.limits.site.altitude, 1500.0);
+    assert!(s.catalogue.unfit.is_empty());
+    assert_eq!(s.catalogue.rotary.len(), shipped.rotary.len() + 16);
 }

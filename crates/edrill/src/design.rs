@@ -102,6 +102,9 @@ pub struct Catalogue {
     pub rotary_gears: Vec<Part<GearUnit>>,
     /// Gear units (rack and pinion) for the mast.
     pub mast_gears: Vec<Part<GearUnit>>,
+    /// Assembled drives left out because a part of theirs is not rated for the site (filled by
+    /// [`Catalogue::assembled`]).
+    pub unfit: Vec<Pruned>,
     /// Mud pumps with their drives.
     pub pumps: Vec<Part<PumpSet>>,
     /// Battery modules.
@@ -114,7 +117,8 @@ impl Catalogue {
     /// This catalogue with every motor, inverter and gear unit assembled into rotary and mast
     /// drives at `site` (after those bought whole), named `motor + inverter + gear unit`, their
     /// masses and prices summed; the parts lists then empty (so assembling again changes
-    /// nothing).
+    /// nothing). A motor or an inverter whose derating does not reach the site leaves its
+    /// drives out, in [`Catalogue::unfit`] with the reason; a part's bad value is an error.
     pub fn assembled(&self, site: &Site) -> Result<Catalogue, Error> {
         let mut c = Catalogue {
             motors: Vec::new(),
@@ -123,14 +127,29 @@ impl Catalogue {
             mast_gears: Vec::new(),
             ..self.clone()
         };
-        for (gears, into) in [
-            (&self.rotary_gears, &mut c.rotary),
-            (&self.mast_gears, &mut c.mast),
+        let mut unfit = Vec::new();
+        for (kind, gears, into) in [
+            ("rotary", &self.rotary_gears, &mut c.rotary),
+            ("mast", &self.mast_gears, &mut c.mast),
         ] {
             for g in gears {
                 for m in &self.motors {
                     for i in &self.inverters {
                         let name = format!("{} + {} + {}", m.name, i.name, g.name);
+                        let rated = m
+                            .item
+                            .cooling
+                            .derating(site)
+                            .and_then(|_| crate::rig::parts::inverter_derating(site));
+                        if let Err(why) = rated {
+                            unfit.push(Pruned {
+                                kind: kind.to_string(),
+                                name,
+                                why: format!("not rated for the site: {why}"),
+                                beaten_by: None,
+                            });
+                            continue;
+                        }
                         let item = crate::rig::assemble(&m.item, &i.item, &g.item, site)
                             .map_err(|e| e.context(name.clone()))?;
                         into.push(Part {
@@ -147,6 +166,7 @@ impl Catalogue {
                 }
             }
         }
+        c.unfit.extend(unfit);
         Ok(c)
     }
 }
@@ -312,15 +332,19 @@ impl Feasible {
     }
 }
 
-/// A part cut by the envelopes before any job ran on it.
+/// A part cut before any job ran on it: by the envelopes, by another that matches or beats
+/// it, or as not rated for the site.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Pruned {
     /// `rotary`, `mast` or `pump`.
     pub kind: String,
     /// The part's name.
     pub name: String,
-    /// What it falls short of.
+    /// Why.
     pub why: String,
+    /// The part that matches or beats it, when that is why.
+    #[serde(default)]
+    pub beaten_by: Option<String>,
 }
 
 /// The search's answer (of one shard, or of all of them merged).
@@ -461,6 +485,7 @@ fn cut_matched_or_beaten(
                         "{} meets every need too, for no more price, mass or loss",
                         parts[b].name
                     ),
+                    beaten_by: Some(parts[b].name.clone()),
                 });
                 false
             }
@@ -511,7 +536,7 @@ pub fn design(
     let prune = search.prune;
     let keep = 1.0 - limits.drive_margin;
     let mut jobs_run = 0;
-    let mut pruned = Vec::new();
+    let mut pruned = catalogue.unfit.clone();
     let (mut rotary, mut mast, mut pumps): (Vec<usize>, Vec<usize>, Vec<usize>) = (
         (0..catalogue.rotary.len()).collect(),
         (0..catalogue.mast.len()).collect(),
@@ -552,6 +577,7 @@ pub fn design(
                                     String::new()
                                 }
                             ),
+                            beaten_by: None,
                         });
                         return false;
                     }

@@ -158,8 +158,19 @@ fn run_with_env(args: &Args, env: &dyn Fn(&str) -> Option<String>) -> Result<()>
         report.jobs_run,
         report.feasible
     )?;
-    for p in &report.pruned {
+    let beaten = report
+        .pruned
+        .iter()
+        .filter(|p| p.beaten_by.is_some())
+        .count();
+    for p in report.pruned.iter().filter(|p| p.beaten_by.is_none()) {
         writeln!(out, "  cut: {} {}: {}", p.kind, p.name, p.why)?;
+    }
+    if beaten > 0 {
+        writeln!(
+            out,
+            "  cut: {beaten} drives another drive matches or beats on price, mass and losses (--json names them)"
+        )?;
     }
     if report.chosen.is_empty() {
         let whole = report.shard.1 == 1;
