@@ -341,6 +341,20 @@ fn design_shards_merge_into_the_unsharded_search() {
         merged["jobs_run"].as_u64().unwrap(),
         whole["jobs_run"].as_u64().unwrap() + 2
     );
+    // The shipped catalogue's assembled drives: one chosen with its continuous rating, one cut
+    // by its heating, others by a drive that matches or beats them.
+    let rotary = &whole["chosen"][0]["rotary"];
+    assert!(
+        rotary["continuous_effort"].as_f64().unwrap() > 0.0,
+        "{rotary}"
+    );
+    let pruned = whole["pruned"].as_array().unwrap();
+    assert!(
+        pruned
+            .iter()
+            .any(|p| p["why"].as_str().unwrap().contains("(heating)"))
+    );
+    assert!(pruned.iter().any(|p| p["beaten_by"].is_string()));
     let refused = |args: &[&str], words: &str| {
         let o = edrill(args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");

@@ -29,7 +29,8 @@
 //! `max_speed`; `gear_ratio`, `gear_efficiency`, `motor_efficiency`, `no_load_loss`),
 //! `[[pump]]`s (`max_flow`, `max_pressure`, `max_power`, `efficiency`, `motor_efficiency`,
 //! `no_load_loss`; a no-load loss not given is 2.5 % of the rating), `[[battery]]` modules
-//! (`energy`, `max_modules`) and `[[charger]]`s (`power`), each with its `name`, `mass`,
+//! (`energy`, `max_modules`, `max_discharge_c_rate` and `max_charge_c_rate`: the job's pack's
+//! when neither is given, no limit for the one not given) and `[[charger]]`s (`power`), each with its `name`, `mass`,
 //! `price` and `source`. Drives can also be assembled from `[[motor]]`s (`rated_torque`,
 //! `peak_torque`, `base_speed`, `max_speed`, `efficiency`, `time_constant`, `cooling` =
 //! `self-cooled` | `fan-cooled` | `water-cooled`, `stall_speed`, `stall_share`,
@@ -217,6 +218,8 @@ struct RawModule {
     name: String,
     energy: Q,
     max_modules: Spanned<i64>,
+    max_discharge_c_rate: Option<Spanned<f64>>,
+    max_charge_c_rate: Option<Spanned<f64>>,
     mass: Q,
     price: Spanned<f64>,
     source: String,
@@ -386,6 +389,19 @@ pub fn add_catalogue(name: &str, text: &str, into: &mut Catalogue) -> R<()> {
             mass: src.quantity(&r.mass, &f("mass"), D::MASS, "400 kg", Sign::NonNegative)?,
             price: money(&r.price, &f("price"))?,
             max_count: count as usize,
+            c_rates: match (&r.max_discharge_c_rate, &r.max_charge_c_rate) {
+                (None, None) => None,
+                (d, c) => {
+                    let rate = |n: &Option<Spanned<f64>>, k: &str| match n {
+                        None => Ok(f64::INFINITY),
+                        Some(n) => src.number(n, &f(k), Sign::Positive, None),
+                    };
+                    Some((
+                        rate(d, "max_discharge_c_rate")?,
+                        rate(c, "max_charge_c_rate")?,
+                    ))
+                }
+            },
             source: r.source.clone(),
         });
     }

@@ -313,6 +313,11 @@ fn bad_catalogues_are_refused_at_their_field() {
             "inverter[0].peak_power",
         ),
         (
+            "max_discharge_c_rate = 1.0",
+            "max_discharge_c_rate = -1.0",
+            "battery[0].max_discharge_c_rate",
+        ),
+        (
             "max_output = \"160 kN\"",
             "max_output = \"160 kN m\"",
             "mast_gear[0].max_output",
@@ -521,4 +526,37 @@ fn a_site_beyond_the_derating_tables_leaves_its_assembled_drives_out() {
     assert_eq!(s.limits.site.altitude, 1500.0);
     assert!(s.catalogue.unfit.is_empty());
     assert_eq!(s.catalogue.rotary.len(), shipped.rotary.len() + 16);
+}
+
+/// Modules of 0.1 C continuous discharge (5 kW per 50 kWh): the pack must be large enough
+/// for the job's peak as well as its energy. The search still gives the brute force's rig, the
+/// brute force finds smaller packs past their C-rate, and the chosen pack is larger than
+/// without the limit.
+#[test]
+fn a_modules_c_rate_sizes_the_pack_for_the_jobs_peak() {
+    let mut s = small();
+    s.objectives = vec![Objective::Cost];
+    s.limits.max_mass = None;
+    s.catalogue.modules[0].max_count = 8;
+    let free = edrill_study::design::design(&s, false, &mut Quiet).unwrap();
+    s.catalogue.modules[0].c_rates = Some((0.1, f64::INFINITY));
+    let fast = edrill_study::design::design(&s, false, &mut Quiet).unwrap();
+    let brute = edrill_study::design::design(&s, true, &mut Quiet).unwrap();
+    assert_eq!(summary(&fast), summary(&brute));
+    assert!(
+        brute
+            .failures
+            .iter()
+            .any(|f| f.reason.contains("past its discharge C-rate")),
+        "{:?}",
+        brute.failures
+    );
+    assert!(
+        fast.chosen[0].modules > free.chosen[0].modules,
+        "{} vs {}",
+        fast.chosen[0].modules,
+        free.chosen[0].modules
+    );
+    s.catalogue.modules[0].c_rates = Some((f64::NAN, 1.0));
+    assert!(edrill_study::design::design(&s, false, &mut Quiet).is_err());
 }

@@ -3,8 +3,9 @@
 //! A candidate rig is one rotary drive, one mast drive, one mud pump (with its drive), a pack of
 //! `n` modules of one kind and one charger. It is **feasible** when every job of the season
 //! finishes on it ([`crate::mission`], quasi-static or as its scenario says), within the longest
-//! duration allowed, with the pack never below the lowest state of charge allowed, and the parts
-//! within the largest mass. A drive margin `m` asks every drive and the pump to do each job with
+//! duration allowed, with the pack never below the lowest state of charge allowed and never past
+//! its modules' continuous C-rates (`C·n·E_module` per hour, discharging and charging), and the
+//! parts within the largest mass. A drive margin `m` asks every drive and the pump to do each job with
 //! `1 − m` of what they can give: the job is run on the parts derated by `1 − m` (efforts, and
 //! the pump's flow, pressure and power), so a rig that finishes has that margin at every step.
 //!
@@ -83,6 +84,8 @@ pub struct Module {
     pub price: f64,
     /// The most modules a pack may hold.
     pub max_count: usize,
+    /// Its continuous discharge and charge limits, C (`None`: the job's pack's).
+    pub c_rates: Option<(f64, f64)>,
     /// Where its figures come from.
     pub source: String,
 }
@@ -793,6 +796,16 @@ fn validate(
         if m.max_count == 0 {
             return invalid("a module's largest count", 0.0, "at least 1");
         }
+        if let Some((d, c)) = m.c_rates {
+            for (what, v) in [
+                ("a module's discharge C-rate", d),
+                ("a module's charge C-rate", c),
+            ] {
+                if !(v > 0.0) {
+                    return invalid(what, v, "positive (infinite: no limit)");
+                }
+            }
+        }
     }
     Ok(())
 }
@@ -830,7 +843,11 @@ fn evaluate(
         job.rig.mast = derated(&mast.item, keep);
         job.rig.pump = derated_pump(&pump.item.pump, keep);
         job.rig.pump_drive = pump.item.drive.clone();
-        let pack = j.pack.with_nominal_energy(n * module.energy);
+        let mut pack = j.pack.with_nominal_energy(n * module.energy);
+        if let Some((discharge, charge)) = module.c_rates {
+            pack.max_discharge_c_rate = discharge;
+            pack.max_charge_c_rate = charge;
+        }
         let failed = |why: String| (Err(format!("{}: {why}", j.name)), ran + 1);
         let mut soc = match SocCounter::new(&pack, charger.item, 1.0) {
             Ok(s) => s,
@@ -842,6 +859,13 @@ fn evaluate(
         };
         if let Ending::Interrupted(why) = &r.ending {
             return failed(crate::explore::reason_kind(why).to_string());
+        }
+        let run = soc.finish();
+        if run.discharge_excess.is_some() {
+            return failed("the pack past its discharge C-rate".to_string());
+        }
+        if run.charge_excess.is_some() {
+            return failed("the pack past its charge C-rate".to_string());
         }
         let kept = peak_use(&r, &job.rig.rotary, &job.rig.mast, &job.rig.pump);
         for (what, heating) in [("rotary", kept.rotary_heating), ("mast", kept.mast_heating)] {
