@@ -649,7 +649,7 @@ pub fn parse(name: &str, text: &str, base_dir: Option<&Path>) -> R<DesignSpec> {
                     "site.ambient_temperature",
                     Site::default().ambient_temperature,
                 )?;
-                let celsius = t - edrill::battery::ecm::ZERO_CELSIUS;
+                let celsius = t - edrill::units::ZERO_CELSIUS;
                 if let Some(q) = &s.ambient_temperature
                     && !(-50.0..=60.0).contains(&celsius)
                 {

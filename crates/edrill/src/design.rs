@@ -5,9 +5,10 @@
 //! finishes on it ([`crate::mission`], quasi-static or as its scenario says), within the longest
 //! duration allowed, with the pack never below the lowest state of charge allowed and never past
 //! its modules' continuous C-rates (`C·n·E_module` per hour, discharging and charging), and the
-//! parts within the largest mass. A drive margin `m` asks every drive and the pump to do each job with
-//! `1 − m` of what they can give: the job is run on the parts derated by `1 − m` (efforts, and
-//! the pump's flow, pressure and power), so a rig that finishes has that margin at every step.
+//! parts within the largest mass. A drive margin `m` asks every drive and the pump to do each
+//! job with `1 − m` of what they can give: the job is run on the parts derated by `1 − m`
+//! (efforts, and the pump's flow, pressure and power), so a rig that finishes has that margin at
+//! every step.
 //!
 //! The objectives are the parts' price, their mass and the season's energy (each job's energy
 //! times its count), one or more: with one the best rig (ties broken by the others in this
@@ -23,8 +24,7 @@
 //! - **the smallest pack that does**: feasibility grows with the number of modules (a larger
 //!   pack of the same modules never empties sooner, the jobs' durations and energies do not
 //!   depend on it) while price and mass grow, so for each drive set, module and charger only the
-//!   smallest feasible count can be best or on the front; it is found by bisection.
-//!
+//!   smallest feasible count can be best or on the front; it is found by bisection;
 //! - **drives matched or beaten cut too**: of two drives for the same place that both meet
 //!   every need, the one no cheaper, no lighter, no more efficient and with no smaller no-load
 //!   loss can never do better (the jobs' loads do not depend on the drive, and its energy only
@@ -37,7 +37,8 @@
 //! [`Use`] like any other limit.
 //!
 //! Left out: combinations that share a motor between drives, a season's calendar (charging
-//! between jobs), the tracks and their traction motors.
+//! between jobs), the tracks and their traction motors, an optimiser or a branch-and-bound for
+//! catalogues the exact cuts leave too large (they shard instead).
 
 use crate::Error;
 use crate::battery::{Charger, Pack, SocCounter};
@@ -343,7 +344,7 @@ pub struct Pruned {
     pub kind: String,
     /// The part's name.
     pub name: String,
-    /// Why.
+    /// Why it was cut, in words.
     pub why: String,
     /// The part that matches or beats it, when that is why.
     #[serde(default)]

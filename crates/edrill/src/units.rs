@@ -436,6 +436,9 @@ pub fn to_rpm(omega: f64) -> f64 {
 /// Standard gravity, m/s².
 pub const GRAVITY: f64 = G0;
 
+/// 0 °C, K.
+pub const ZERO_CELSIUS: f64 = 273.15;
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -65,8 +65,7 @@ use crate::Error;
 
 /// One ampere-hour, C (A·s).
 pub const AH: f64 = 3600.0;
-/// 0 °C, K.
-pub const ZERO_CELSIUS: f64 = 273.15;
+pub use crate::units::ZERO_CELSIUS;
 
 /// Cell chemistry: picks the open-circuit voltage table and the default voltage limits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

@@ -78,7 +78,7 @@ impl Cooling {
     /// The factor on the motor's continuous torque at `site` (see the module doc); refused
     /// above 3000 m or 60 °C, beyond the tables.
     pub fn derating(self, site: &Site) -> Result<f64, Error> {
-        let ambient = site.ambient_temperature - crate::battery::ecm::ZERO_CELSIUS;
+        let ambient = site.ambient_temperature - crate::units::ZERO_CELSIUS;
         if !(site.altitude <= ALTITUDES[4]) {
             return Err(Error::invalid(
                 "site altitude for a motor's derating (m)",
@@ -106,7 +106,7 @@ impl Cooling {
 
 /// The inverter's factor on its powers at `site` (see the module doc).
 pub fn inverter_derating(site: &Site) -> Result<f64, Error> {
-    let ambient = site.ambient_temperature - crate::battery::ecm::ZERO_CELSIUS;
+    let ambient = site.ambient_temperature - crate::units::ZERO_CELSIUS;
     if !(ambient <= 40.0) {
         return Err(Error::invalid(
             "site ambient temperature for an inverter (°C)",
@@ -139,7 +139,7 @@ impl Default for Site {
     fn default() -> Self {
         Site {
             altitude: 0.0,
-            ambient_temperature: crate::battery::ecm::ZERO_CELSIUS + 20.0,
+            ambient_temperature: crate::units::ZERO_CELSIUS + 20.0,
         }
     }
 }
@@ -278,7 +278,7 @@ pub fn assemble(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::battery::ecm::ZERO_CELSIUS;
+    use crate::units::ZERO_CELSIUS;
     use crate::units::rpm;
     use approx::assert_relative_eq;
 
