@@ -1,4 +1,5 @@
-//! Rig synthesis: the rig's parts chosen from a catalogue for a season of jobs.
+//! Rig synthesis: the rig's parts chosen from a catalogue for a season of jobs. Not in the
+//! paper, whose authors sized the rig by hand from its envelopes and one job (Table I).
 //!
 //! A candidate rig is one rotary drive, one mast drive, one mud pump (with its drive), a pack of
 //! `n` modules of one kind and one charger. It is **feasible** when every job of the season

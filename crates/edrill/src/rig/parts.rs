@@ -1,5 +1,6 @@
 //! A drive assembled from the parts one buys: a motor, its inverter and a gear unit, derated
-//! for the site.
+//! for the site. Not in the paper, which gives its drives whole (Table I); the rules below are
+//! the makers' published ones.
 //!
 //! At the motor shaft, the drive's peak curve gives `min(T_peak, T_gear)` up to the speed where
 //! its power `min(T_peak·ω_base, P_inv,peak·k_inv·η_motor)` takes over, up to
